@@ -1,0 +1,126 @@
+//! Validation helpers for constructors: each returns a [`ParamError`] naming the field.
+
+use nalgebra::DMatrix;
+
+use crate::params::{ParamError, PathSeg};
+
+/// `v` must be finite.
+pub fn finite(field: &str, v: f64) -> Result<f64, ParamError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(ParamError::new(field, format!("must be a finite number, got {v}")))
+    }
+}
+
+/// `v` must be finite and > 0.
+pub fn positive(field: &str, v: f64) -> Result<f64, ParamError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(ParamError::new(field, format!("must be a finite number > 0, got {v}")))
+    }
+}
+
+/// `v` must be finite and ≥ 0.
+pub fn non_negative(field: &str, v: f64) -> Result<f64, ParamError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(ParamError::new(field, format!("must be a finite number >= 0, got {v}")))
+    }
+}
+
+/// Every element of `v` must be finite.
+pub fn all_finite(field: &str, v: &[f64]) -> Result<(), ParamError> {
+    match v.iter().position(|x| !x.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(ParamError::at_index(field, i, format!("must be finite, got {}", v[i]))),
+    }
+}
+
+/// `n` must be ≥ 1 (a port width, a count).
+pub fn at_least_one(field: &str, n: usize) -> Result<usize, ParamError> {
+    if n >= 1 {
+        Ok(n)
+    } else {
+        Err(ParamError::new(field, "must be at least 1"))
+    }
+}
+
+/// `v` must have exactly `n` elements.
+pub fn length(field: &str, v: &[f64], n: usize) -> Result<(), ParamError> {
+    if v.len() == n {
+        Ok(())
+    } else {
+        Err(ParamError::new(field, format!("must have {n} elements, got {}", v.len())))
+    }
+}
+
+/// Rows of equal length, all finite, turned into a matrix. An empty list is a 0×0
+/// matrix.
+pub fn matrix(field: &str, rows: &[Vec<f64>]) -> Result<DMatrix<f64>, ParamError> {
+    let ncols = rows.first().map_or(0, |r| r.len());
+    for (i, r) in rows.iter().enumerate() {
+        if r.len() != ncols {
+            return Err(ParamError::at_index(
+                field,
+                i,
+                format!("row {i} has {} elements but row 0 has {ncols}; rows must be equal", r.len()),
+            ));
+        }
+        if let Some(j) = r.iter().position(|x| !x.is_finite()) {
+            return Err(ParamError {
+                field: vec![PathSeg::Key(field.into()), PathSeg::Index(i), PathSeg::Index(j)],
+                message: format!("must be finite, got {}", r[j]),
+            });
+        }
+    }
+    Ok(DMatrix::from_fn(rows.len(), ncols, |i, j| rows[i][j]))
+}
+
+/// The matrix must have shape `rows × cols`; `what` explains where the shape comes from.
+pub fn shape(field: &str, m: &DMatrix<f64>, rows: usize, cols: usize, what: &str) -> Result<(), ParamError> {
+    if m.nrows() == rows && m.ncols() == cols {
+        Ok(())
+    } else {
+        Err(ParamError::new(
+            field,
+            format!("must be {rows}x{cols} ({what}), got {}x{}", m.nrows(), m.ncols()),
+        ))
+    }
+}
+
+/// Every eigenvalue of the square matrix must have a negative real part.
+pub fn hurwitz(field: &str, m: &DMatrix<f64>) -> Result<(), ParamError> {
+    if m.nrows() != m.ncols() {
+        return Err(ParamError::new(field, "must be square"));
+    }
+    let eig = m.clone().complex_eigenvalues();
+    match eig.iter().find(|l| l.re >= 0.0) {
+        None => Ok(()),
+        Some(l) => Err(ParamError::new(
+            field,
+            format!("must be Hurwitz (all eigenvalues with negative real part), has eigenvalue {:.4}{:+.4}i", l.re, l.im),
+        )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn helpers_name_the_field() {
+        assert_eq!(positive("tau", -1.0).unwrap_err().field, vec![PathSeg::Key("tau".into())]);
+        assert!(positive("tau", 0.5).is_ok());
+        assert!(non_negative("x", 0.0).is_ok());
+        assert!(finite("x", f64::NAN).is_err());
+        let e = matrix("A", &[vec![1.0, 2.0], vec![3.0]]).unwrap_err();
+        assert_eq!(e.field, vec![PathSeg::Key("A".into()), PathSeg::Index(1)]);
+        let m = matrix("A", &[vec![-1.0, 0.0], vec![0.0, -2.0]]).unwrap();
+        assert!(hurwitz("A", &m).is_ok());
+        let m = matrix("A", &[vec![0.0, 1.0], vec![50.0, 50.0]]).unwrap();
+        assert!(hurwitz("A", &m).unwrap_err().message.contains("eigenvalue"));
+    }
+}

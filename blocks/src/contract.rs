@@ -1,0 +1,415 @@
+//! The block contract: what a block declares once, and the three methods the simulator
+//! calls on it.
+//!
+//! The model is Drake's `systems/framework` in Rust:
+//! - a block declares, at construction, its input and output ports (name, width, element
+//!   labels), its continuous- and discrete-state counts, its sample time, and **direct
+//!   feedthrough per (input, output) pair**, so the compiler finds true algebraic loops
+//!   and nothing else (a disturbance observer `d̂ = z + μ·x₂` does not depend on its
+//!   control input *now*, though it reads it);
+//! - state lives in flat buffers owned by the simulator; the block sees slices of them;
+//! - [`Block::outputs`] computes `y = g(t, x, u)`, [`Block::derivatives`] computes
+//!   `ẋc = f(t, x, u)`, and [`Block::update`] computes `xd⁺ = h(t, x, u)` at sample hits.
+//!   All blocks update from one snapshot, then commit together.
+//!
+//! Nothing here allocates: [`Inputs`] and [`Outputs`] are views into buffers the
+//! simulator allocated once at start-up.
+
+use std::fmt;
+
+/// When a block is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SampleTime {
+    /// Evaluated at every solver stage; may hold continuous state.
+    Continuous,
+    /// Evaluated at `t = k·period + offset` (seconds) and held in between (zero-order
+    /// hold across rates). `period` must be an integer multiple of the diagram's `dt`.
+    Discrete {
+        /// Sample period in seconds (> 0).
+        period: f64,
+        /// First hit in seconds, `0 ≤ offset < period`.
+        offset: f64,
+    },
+    /// Discrete at the diagram's base step `dt`; resolved by the compiler.
+    BaseRate,
+}
+
+impl SampleTime {
+    /// True for [`SampleTime::Discrete`] and [`SampleTime::BaseRate`].
+    pub fn is_discrete(&self) -> bool {
+        !matches!(self, SampleTime::Continuous)
+    }
+}
+
+impl fmt::Display for SampleTime {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SampleTime::Continuous => f.write_str("continuous"),
+            SampleTime::BaseRate => f.write_str("discrete at the base step dt"),
+            SampleTime::Discrete { period, offset } if *offset == 0.0 => {
+                write!(f, "discrete, period {period} s")
+            }
+            SampleTime::Discrete { period, offset } => {
+                write!(f, "discrete, period {period} s, offset {offset} s")
+            }
+        }
+    }
+}
+
+/// One named port: a fixed-width vector of `f64`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PortSpec {
+    /// Port name, unique among the block's inputs (or outputs).
+    pub name: String,
+    /// Number of elements (≥ 1).
+    pub width: usize,
+    /// One label per element, used as field names in logs (`x`, `y`, `z`, ...).
+    pub labels: Vec<String>,
+    /// Physical unit of the elements, e.g. `m`, `rad/s`, or `` for dimensionless.
+    pub unit: String,
+}
+
+/// Everything a block declares once, at construction.
+///
+/// Built with the chained methods below; element offsets are kept up to date as ports
+/// are added, so the simulator and [`Inputs`]/[`Outputs`] never search by name.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlockSpec {
+    inputs: Vec<PortSpec>,
+    outputs: Vec<PortSpec>,
+    input_offsets: Vec<usize>,
+    output_offsets: Vec<usize>,
+    /// `feedthrough[i * outputs.len() + o]`, rebuilt whenever a port is added.
+    feedthrough: Vec<bool>,
+    continuous_states: usize,
+    discrete_states: usize,
+    sample_time: SampleTime,
+}
+
+impl Default for BlockSpec {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl BlockSpec {
+    /// A block with no ports, no state, continuous sample time.
+    pub fn new() -> Self {
+        BlockSpec {
+            inputs: Vec::new(),
+            outputs: Vec::new(),
+            input_offsets: vec![0],
+            output_offsets: vec![0],
+            feedthrough: Vec::new(),
+            continuous_states: 0,
+            discrete_states: 0,
+            sample_time: SampleTime::Continuous,
+        }
+    }
+
+    /// Adds an input port with default element labels (`0`, `1`, ... or the port name
+    /// for width 1) and no unit.
+    pub fn input(self, name: &str, width: usize) -> Self {
+        self.input_with(name, width, &[], "")
+    }
+
+    /// Adds an input port with element labels and a unit. `labels` may be empty.
+    pub fn input_with(mut self, name: &str, width: usize, labels: &[&str], unit: &str) -> Self {
+        let port = make_port(name, width, labels, unit);
+        // Feedthrough is row-major by input: a new input appends one row.
+        self.feedthrough.extend(std::iter::repeat_n(false, self.outputs.len()));
+        self.inputs.push(port);
+        self.input_offsets.push(self.input_offsets.last().copied().unwrap_or(0) + width);
+        self
+    }
+
+    /// Adds an output port with default element labels and no unit.
+    pub fn output(self, name: &str, width: usize) -> Self {
+        self.output_with(name, width, &[], "")
+    }
+
+    /// Adds an output port with element labels and a unit. `labels` may be empty.
+    pub fn output_with(mut self, name: &str, width: usize, labels: &[&str], unit: &str) -> Self {
+        let port = make_port(name, width, labels, unit);
+        let n_out = self.outputs.len();
+        let mut ft = Vec::with_capacity(self.inputs.len() * (n_out + 1));
+        for i in 0..self.inputs.len() {
+            ft.extend_from_slice(&self.feedthrough[i * n_out..(i + 1) * n_out]);
+            ft.push(false);
+        }
+        self.feedthrough = ft;
+        self.outputs.push(port);
+        self.output_offsets.push(self.output_offsets.last().copied().unwrap_or(0) + width);
+        self
+    }
+
+    /// Declares that output `output` depends on input `input` at the same instant.
+    ///
+    /// # Panics
+    /// If either port does not exist: that is a bug in the block, caught by its tests.
+    pub fn feedthrough(mut self, input: &str, output: &str) -> Self {
+        let i = self.input_index(input).unwrap_or_else(|| panic!("no input port `{input}`"));
+        let o = self.output_index(output).unwrap_or_else(|| panic!("no output port `{output}`"));
+        let n_out = self.outputs.len();
+        self.feedthrough[i * n_out + o] = true;
+        self
+    }
+
+    /// Declares that every output depends on every input at the same instant.
+    pub fn feedthrough_all(mut self) -> Self {
+        self.feedthrough.iter_mut().for_each(|f| *f = true);
+        self
+    }
+
+    /// Sets the number of continuous states.
+    pub fn continuous_states(mut self, n: usize) -> Self {
+        self.continuous_states = n;
+        self
+    }
+
+    /// Sets the number of discrete states.
+    pub fn discrete_states(mut self, n: usize) -> Self {
+        self.discrete_states = n;
+        self
+    }
+
+    /// Sets the sample time.
+    pub fn sample_time(mut self, st: SampleTime) -> Self {
+        self.sample_time = st;
+        self
+    }
+
+    /// Input ports in declaration order.
+    pub fn inputs(&self) -> &[PortSpec] {
+        &self.inputs
+    }
+
+    /// Output ports in declaration order.
+    pub fn outputs(&self) -> &[PortSpec] {
+        &self.outputs
+    }
+
+    /// Offsets of each input port in the block's input vector (`len = inputs + 1`).
+    pub fn input_offsets(&self) -> &[usize] {
+        &self.input_offsets
+    }
+
+    /// Offsets of each output port in the block's output vector (`len = outputs + 1`).
+    pub fn output_offsets(&self) -> &[usize] {
+        &self.output_offsets
+    }
+
+    /// Total number of input elements.
+    pub fn input_width(&self) -> usize {
+        *self.input_offsets.last().unwrap_or(&0)
+    }
+
+    /// Total number of output elements.
+    pub fn output_width(&self) -> usize {
+        *self.output_offsets.last().unwrap_or(&0)
+    }
+
+    /// Index of the input port called `name`.
+    pub fn input_index(&self, name: &str) -> Option<usize> {
+        self.inputs.iter().position(|p| p.name == name)
+    }
+
+    /// Index of the output port called `name`.
+    pub fn output_index(&self, name: &str) -> Option<usize> {
+        self.outputs.iter().position(|p| p.name == name)
+    }
+
+    /// Whether output `output` depends directly on input `input` (both by index).
+    pub fn has_feedthrough(&self, input: usize, output: usize) -> bool {
+        self.feedthrough[input * self.outputs.len() + output]
+    }
+
+    /// Whether any output depends directly on input `input`.
+    pub fn input_has_feedthrough(&self, input: usize) -> bool {
+        (0..self.outputs.len()).any(|o| self.has_feedthrough(input, o))
+    }
+
+    /// Number of continuous states.
+    pub fn n_continuous(&self) -> usize {
+        self.continuous_states
+    }
+
+    /// Number of discrete states.
+    pub fn n_discrete(&self) -> usize {
+        self.discrete_states
+    }
+
+    /// The declared sample time.
+    pub fn sample(&self) -> SampleTime {
+        self.sample_time
+    }
+}
+
+fn make_port(name: &str, width: usize, labels: &[&str], unit: &str) -> PortSpec {
+    let labels = if labels.len() == width {
+        labels.iter().map(|s| s.to_string()).collect()
+    } else if width == 1 {
+        vec![name.to_string()]
+    } else {
+        (0..width).map(|i| i.to_string()).collect()
+    };
+    PortSpec { name: name.to_string(), width, labels, unit: unit.to_string() }
+}
+
+/// What a block may know about the instant it is evaluated at.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Context {
+    /// Simulated time in seconds (`k·dt` at major steps, a stage time inside a solver
+    /// step).
+    pub t: f64,
+    /// Major step counter `k`; time on the grid is exactly `k·dt`.
+    pub step: u64,
+    /// For discrete blocks: index of the current (or last) sample hit, 0 at the first.
+    pub hit: u64,
+    /// Random key of this block: a hash of the run seed and the block's path. Feed it to
+    /// [`crate::rng`] with a sample counter for reproducible noise.
+    pub key: u64,
+}
+
+impl Context {
+    /// A context at time `t` with every counter at zero, for tests and the harness.
+    pub fn at(t: f64) -> Self {
+        Context { t, step: 0, hit: 0, key: 0 }
+    }
+}
+
+/// The block's state at the instant of evaluation: slices of the simulator's buffers.
+#[derive(Debug, Clone, Copy)]
+pub struct State<'a> {
+    /// Continuous state (length [`BlockSpec::n_continuous`]).
+    pub xc: &'a [f64],
+    /// Discrete state (length [`BlockSpec::n_discrete`]).
+    pub xd: &'a [f64],
+}
+
+/// Read-only view of a block's input ports.
+#[derive(Debug, Clone, Copy)]
+pub struct Inputs<'a> {
+    data: &'a [f64],
+    offsets: &'a [usize],
+}
+
+impl<'a> Inputs<'a> {
+    /// A view of `data` split at `offsets` (from [`BlockSpec::input_offsets`]).
+    pub fn new(data: &'a [f64], offsets: &'a [usize]) -> Self {
+        debug_assert_eq!(data.len(), *offsets.last().unwrap_or(&0));
+        Inputs { data, offsets }
+    }
+
+    /// Elements of input port `i`.
+    #[inline]
+    pub fn port(&self, i: usize) -> &'a [f64] {
+        &self.data[self.offsets[i]..self.offsets[i + 1]]
+    }
+
+    /// First element of input port `i` (the value of a scalar port).
+    #[inline]
+    pub fn scalar(&self, i: usize) -> f64 {
+        self.data[self.offsets[i]]
+    }
+
+    /// All input elements, ports concatenated.
+    pub fn all(&self) -> &'a [f64] {
+        self.data
+    }
+}
+
+/// Writable view of a block's output ports.
+#[derive(Debug)]
+pub struct Outputs<'a> {
+    data: &'a mut [f64],
+    offsets: &'a [usize],
+}
+
+impl<'a> Outputs<'a> {
+    /// A view of `data` split at `offsets` (from [`BlockSpec::output_offsets`]).
+    pub fn new(data: &'a mut [f64], offsets: &'a [usize]) -> Self {
+        debug_assert_eq!(data.len(), *offsets.last().unwrap_or(&0));
+        Outputs { data, offsets }
+    }
+
+    /// Elements of output port `i`, to be written.
+    #[inline]
+    pub fn port(&mut self, i: usize) -> &mut [f64] {
+        &mut self.data[self.offsets[i]..self.offsets[i + 1]]
+    }
+
+    /// Sets the first element of output port `i` (the value of a scalar port).
+    #[inline]
+    pub fn set(&mut self, i: usize, v: f64) {
+        self.data[self.offsets[i]] = v;
+    }
+
+    /// All output elements, ports concatenated.
+    pub fn all(&mut self) -> &mut [f64] {
+        self.data
+    }
+}
+
+/// A block: immutable while it evaluates; all state lives in simulator-owned buffers.
+///
+/// Implementations must be deterministic pure functions of their arguments: the
+/// simulator may call [`Block::outputs`] more than once per instant (solver stages, and
+/// to resolve port-level orderings), and relies on getting the same answer.
+pub trait Block: Send + Sync {
+    /// The declaration: ports, states, sample time, feedthrough.
+    fn spec(&self) -> &BlockSpec;
+
+    /// Writes the initial continuous and discrete state. Default: all zeros (the buffers
+    /// arrive zeroed).
+    fn initial_state(&self, _xc: &mut [f64], _xd: &mut [f64]) {}
+
+    /// Computes the outputs `y = g(t, x, u)`. Inputs without declared feedthrough to an
+    /// output must not influence it (they may hold stale values when this is called).
+    fn outputs(&self, cx: &Context, x: &State, u: &Inputs, y: &mut Outputs);
+
+    /// Computes the continuous-state derivative `ẋc = f(t, x, u)`. Default: none.
+    fn derivatives(&self, _cx: &Context, _x: &State, _u: &Inputs, _dx: &mut [f64]) {}
+
+    /// Computes the next discrete state `xd⁺ = h(t, x, u)` at a sample hit. `xd_next`
+    /// arrives holding a copy of the current discrete state. Default: keep it.
+    fn update(&self, _cx: &Context, _x: &State, _u: &Inputs, _xd_next: &mut [f64]) {}
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn feedthrough_is_per_pair_and_survives_added_ports() {
+        let spec = BlockSpec::new()
+            .input("a", 1)
+            .output("y", 2)
+            .feedthrough("a", "y")
+            .input("b", 3)
+            .output("z", 1)
+            .feedthrough("b", "z");
+        assert!(spec.has_feedthrough(0, 0));
+        assert!(!spec.has_feedthrough(0, 1));
+        assert!(!spec.has_feedthrough(1, 0));
+        assert!(spec.has_feedthrough(1, 1));
+        assert_eq!(spec.input_offsets(), &[0, 1, 4]);
+        assert_eq!(spec.output_offsets(), &[0, 2, 3]);
+        assert_eq!(spec.outputs()[0].labels, vec!["0", "1"]);
+        assert_eq!(spec.outputs()[1].labels, vec!["z"]);
+    }
+
+    #[test]
+    fn views_split_at_offsets() {
+        let data = [1.0, 2.0, 3.0];
+        let offsets = [0, 1, 3];
+        let u = Inputs::new(&data, &offsets);
+        assert_eq!(u.port(1), &[2.0, 3.0]);
+        assert_eq!(u.scalar(0), 1.0);
+        let mut out = [0.0; 3];
+        let mut y = Outputs::new(&mut out, &offsets);
+        y.port(1)[1] = 5.0;
+        y.set(0, 4.0);
+        assert_eq!(out, [4.0, 0.0, 5.0]);
+    }
+}

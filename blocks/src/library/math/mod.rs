@@ -1,0 +1,3 @@
+//! Static (stateless) arithmetic blocks.
+
+pub mod gain;

@@ -1,0 +1,91 @@
+//! The one list of every block kind: its name, doc, parameters and constructor.
+//!
+//! `subsystem` is listed here for documentation; the compiler expands it into the blocks
+//! of its file, so its constructor only explains that.
+
+use crate::contract::Block;
+use crate::library;
+use crate::params::{self, BuildContext, FromParams, ParamDoc, ParamError, Params};
+
+/// A block kind as the registry knows it.
+#[derive(Clone, Copy)]
+pub struct KindInfo {
+    /// The name written after `kind:` in a diagram.
+    pub name: &'static str,
+    /// The block's documentation: first line a sentence, then equations, ports, feedthrough.
+    pub doc: &'static str,
+    /// The parameter docs (name, unit, default, doc).
+    pub params: fn() -> Vec<ParamDoc>,
+    /// Parses the YAML `params` and builds the block.
+    pub build: fn(&serde_yaml::Value, &BuildContext) -> Result<Box<dyn Block>, ParamError>,
+}
+
+impl std::fmt::Debug for KindInfo {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("KindInfo").field("name", &self.name).finish_non_exhaustive()
+    }
+}
+
+impl KindInfo {
+    /// The registry entry of block type `B` under `name` with documentation `doc`.
+    pub const fn of<B: FromParams>(name: &'static str, doc: &'static str) -> KindInfo {
+        KindInfo { name, doc, params: <B::Params as Params>::docs, build: params::build::<B> }
+    }
+
+    /// The first line of the doc.
+    pub fn summary(&self) -> &'static str {
+        self.doc.trim_start().lines().next().unwrap_or("")
+    }
+
+    /// Builds the block with every parameter at its default.
+    pub fn build_default(&self) -> Result<Box<dyn Block>, ParamError> {
+        (self.build)(&serde_yaml::Value::Null, &BuildContext::default())
+    }
+}
+
+/// Every block kind, in the order `ferrolink blocks` lists them.
+pub fn kinds() -> &'static [KindInfo] {
+    library::KINDS
+}
+
+/// The kind called `name`.
+pub fn find_kind(name: &str) -> Option<&'static KindInfo> {
+    kinds().iter().find(|k| k.name == name)
+}
+
+/// Names of every kind, for error messages and did-you-mean.
+pub fn kind_names() -> Vec<&'static str> {
+    kinds().iter().map(|k| k.name).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_and_every_kind_documents_itself() {
+        let mut names = kind_names();
+        names.sort_unstable();
+        let n = names.len();
+        names.dedup();
+        assert_eq!(n, names.len(), "duplicate kind names");
+        for k in kinds() {
+            assert!(!k.summary().is_empty(), "{} has no doc", k.name);
+            for p in (k.params)() {
+                assert!(!p.doc.is_empty(), "{}.{} has no doc", k.name, p.name);
+            }
+        }
+    }
+
+    #[test]
+    fn every_kind_builds_with_its_defaults() {
+        for k in kinds().iter().filter(|k| k.name != "subsystem") {
+            let b = k.build_default().unwrap_or_else(|e| panic!("{}: {e}", k.name));
+            let spec = b.spec();
+            for p in spec.inputs().iter().chain(spec.outputs()) {
+                assert!(p.width >= 1, "{}.{} has width 0", k.name, p.name);
+                assert_eq!(p.labels.len(), p.width);
+            }
+        }
+    }
+}

@@ -1,0 +1,1 @@
+//! The integration tests: one binary (ripgrep's layout), one module per concern.
