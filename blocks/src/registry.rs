@@ -45,7 +45,8 @@ impl KindInfo {
 
 /// Every block kind, in the order `ferrolink blocks` lists them.
 pub fn kinds() -> &'static [KindInfo] {
-    library::KINDS
+    static ALL: std::sync::OnceLock<Vec<KindInfo>> = std::sync::OnceLock::new();
+    ALL.get_or_init(library::all_kinds)
 }
 
 /// The kind called `name`.
