@@ -9,7 +9,10 @@ pub fn finite(field: &str, v: f64) -> Result<f64, ParamError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(ParamError::new(field, format!("must be a finite number, got {v}")))
+        Err(ParamError::new(
+            field,
+            format!("must be a finite number, got {v}"),
+        ))
     }
 }
 
@@ -18,7 +21,10 @@ pub fn positive(field: &str, v: f64) -> Result<f64, ParamError> {
     if v.is_finite() && v > 0.0 {
         Ok(v)
     } else {
-        Err(ParamError::new(field, format!("must be a finite number > 0, got {v}")))
+        Err(ParamError::new(
+            field,
+            format!("must be a finite number > 0, got {v}"),
+        ))
     }
 }
 
@@ -27,7 +33,10 @@ pub fn non_negative(field: &str, v: f64) -> Result<f64, ParamError> {
     if v.is_finite() && v >= 0.0 {
         Ok(v)
     } else {
-        Err(ParamError::new(field, format!("must be a finite number >= 0, got {v}")))
+        Err(ParamError::new(
+            field,
+            format!("must be a finite number >= 0, got {v}"),
+        ))
     }
 }
 
@@ -35,7 +44,11 @@ pub fn non_negative(field: &str, v: f64) -> Result<f64, ParamError> {
 pub fn all_finite(field: &str, v: &[f64]) -> Result<(), ParamError> {
     match v.iter().position(|x| !x.is_finite()) {
         None => Ok(()),
-        Some(i) => Err(ParamError::at_index(field, i, format!("must be finite, got {}", v[i]))),
+        Some(i) => Err(ParamError::at_index(
+            field,
+            i,
+            format!("must be finite, got {}", v[i]),
+        )),
     }
 }
 
@@ -53,7 +66,10 @@ pub fn length(field: &str, v: &[f64], n: usize) -> Result<(), ParamError> {
     if v.len() == n {
         Ok(())
     } else {
-        Err(ParamError::new(field, format!("must have {n} elements, got {}", v.len())))
+        Err(ParamError::new(
+            field,
+            format!("must have {n} elements, got {}", v.len()),
+        ))
     }
 }
 
@@ -66,12 +82,19 @@ pub fn matrix(field: &str, rows: &[Vec<f64>]) -> Result<DMatrix<f64>, ParamError
             return Err(ParamError::at_index(
                 field,
                 i,
-                format!("row {i} has {} elements but row 0 has {ncols}; rows must be equal", r.len()),
+                format!(
+                    "row {i} has {} elements but row 0 has {ncols}; rows must be equal",
+                    r.len()
+                ),
             ));
         }
         if let Some(j) = r.iter().position(|x| !x.is_finite()) {
             return Err(ParamError {
-                field: vec![PathSeg::Key(field.into()), PathSeg::Index(i), PathSeg::Index(j)],
+                field: vec![
+                    PathSeg::Key(field.into()),
+                    PathSeg::Index(i),
+                    PathSeg::Index(j),
+                ],
                 message: format!("must be finite, got {}", r[j]),
             });
         }
@@ -80,13 +103,23 @@ pub fn matrix(field: &str, rows: &[Vec<f64>]) -> Result<DMatrix<f64>, ParamError
 }
 
 /// The matrix must have shape `rows × cols`; `what` explains where the shape comes from.
-pub fn shape(field: &str, m: &DMatrix<f64>, rows: usize, cols: usize, what: &str) -> Result<(), ParamError> {
+pub fn shape(
+    field: &str,
+    m: &DMatrix<f64>,
+    rows: usize,
+    cols: usize,
+    what: &str,
+) -> Result<(), ParamError> {
     if m.nrows() == rows && m.ncols() == cols {
         Ok(())
     } else {
         Err(ParamError::new(
             field,
-            format!("must be {rows}x{cols} ({what}), got {}x{}", m.nrows(), m.ncols()),
+            format!(
+                "must be {rows}x{cols} ({what}), got {}x{}",
+                m.nrows(),
+                m.ncols()
+            ),
         ))
     }
 }
@@ -112,7 +145,10 @@ mod tests {
 
     #[test]
     fn helpers_name_the_field() {
-        assert_eq!(positive("tau", -1.0).unwrap_err().field, vec![PathSeg::Key("tau".into())]);
+        assert_eq!(
+            positive("tau", -1.0).unwrap_err().field,
+            vec![PathSeg::Key("tau".into())]
+        );
         assert!(positive("tau", 0.5).is_ok());
         assert!(non_negative("x", 0.0).is_ok());
         assert!(finite("x", f64::NAN).is_err());

@@ -117,9 +117,11 @@ impl BlockSpec {
     pub fn input_with(mut self, name: &str, width: usize, labels: &[&str], unit: &str) -> Self {
         let port = make_port(name, width, labels, unit);
         // Feedthrough is row-major by input: a new input appends one row.
-        self.feedthrough.extend(std::iter::repeat_n(false, self.outputs.len()));
+        self.feedthrough
+            .extend(std::iter::repeat_n(false, self.outputs.len()));
         self.inputs.push(port);
-        self.input_offsets.push(self.input_offsets.last().copied().unwrap_or(0) + width);
+        self.input_offsets
+            .push(self.input_offsets.last().copied().unwrap_or(0) + width);
         self
     }
 
@@ -139,7 +141,8 @@ impl BlockSpec {
         }
         self.feedthrough = ft;
         self.outputs.push(port);
-        self.output_offsets.push(self.output_offsets.last().copied().unwrap_or(0) + width);
+        self.output_offsets
+            .push(self.output_offsets.last().copied().unwrap_or(0) + width);
         self
     }
 
@@ -148,8 +151,12 @@ impl BlockSpec {
     /// # Panics
     /// If either port does not exist: that is a bug in the block, caught by its tests.
     pub fn feedthrough(mut self, input: &str, output: &str) -> Self {
-        let i = self.input_index(input).unwrap_or_else(|| panic!("no input port `{input}`"));
-        let o = self.output_index(output).unwrap_or_else(|| panic!("no output port `{output}`"));
+        let i = self
+            .input_index(input)
+            .unwrap_or_else(|| panic!("no input port `{input}`"));
+        let o = self
+            .output_index(output)
+            .unwrap_or_else(|| panic!("no output port `{output}`"));
         let n_out = self.outputs.len();
         self.feedthrough[i * n_out + o] = true;
         self
@@ -253,7 +260,12 @@ fn make_port(name: &str, width: usize, labels: &[&str], unit: &str) -> PortSpec 
     } else {
         (0..width).map(|i| i.to_string()).collect()
     };
-    PortSpec { name: name.to_string(), width, labels, unit: unit.to_string() }
+    PortSpec {
+        name: name.to_string(),
+        width,
+        labels,
+        unit: unit.to_string(),
+    }
 }
 
 /// What a block may know about the instant it is evaluated at.
@@ -274,7 +286,12 @@ pub struct Context {
 impl Context {
     /// A context at time `t` with every counter at zero, for tests and the harness.
     pub fn at(t: f64) -> Self {
-        Context { t, step: 0, hit: 0, key: 0 }
+        Context {
+            t,
+            step: 0,
+            hit: 0,
+            key: 0,
+        }
     }
 }
 

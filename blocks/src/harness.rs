@@ -34,7 +34,14 @@ impl Harness {
         let mut xd = vec![0.0; spec.n_discrete()];
         block.initial_state(&mut xc, &mut xd);
         let (nu, ny) = (spec.input_width(), spec.output_width());
-        Harness { block, xc, xd, u: vec![0.0; nu], y: vec![0.0; ny], cx: Context::at(0.0) }
+        Harness {
+            block,
+            xc,
+            xd,
+            u: vec![0.0; nu],
+            y: vec![0.0; ny],
+            cx: Context::at(0.0),
+        }
     }
 
     /// Builds the registered kind `kind` from YAML parameters (`"{ k: 2 }"`, or `""`
@@ -44,8 +51,13 @@ impl Harness {
     }
 
     /// Like [`Harness::of_kind`] with an explicit build context (dt, sample time).
-    pub fn of_kind_with(kind: &str, params_yaml: &str, cx: &BuildContext) -> Result<Self, ParamError> {
-        let info = find_kind(kind).ok_or_else(|| ParamError::new("", format!("unknown kind `{kind}`")))?;
+    pub fn of_kind_with(
+        kind: &str,
+        params_yaml: &str,
+        cx: &BuildContext,
+    ) -> Result<Self, ParamError> {
+        let info =
+            find_kind(kind).ok_or_else(|| ParamError::new("", format!("unknown kind `{kind}`")))?;
         let value: serde_yaml::Value = serde_yaml::from_str(params_yaml)
             .map_err(|e| ParamError::new("", format!("bad YAML: {e}")))?;
         Ok(Self::new((info.build)(&value, cx)?))
@@ -99,14 +111,24 @@ impl Harness {
 
     /// Overwrites the continuous state.
     pub fn set_state(&mut self, xc: &[f64]) -> &mut Self {
-        assert_eq!(xc.len(), self.xc.len(), "continuous state has {} elements", self.xc.len());
+        assert_eq!(
+            xc.len(),
+            self.xc.len(),
+            "continuous state has {} elements",
+            self.xc.len()
+        );
         self.xc.copy_from_slice(xc);
         self
     }
 
     /// Overwrites the discrete state.
     pub fn set_discrete_state(&mut self, xd: &[f64]) -> &mut Self {
-        assert_eq!(xd.len(), self.xd.len(), "discrete state has {} elements", self.xd.len());
+        assert_eq!(
+            xd.len(),
+            self.xd.len(),
+            "discrete state has {} elements",
+            self.xd.len()
+        );
         self.xd.copy_from_slice(xd);
         self
     }
@@ -124,7 +146,10 @@ impl Harness {
     /// Evaluates the outputs and returns all of them, ports concatenated.
     pub fn outputs(&mut self) -> &[f64] {
         let spec = self.block.spec();
-        let x = State { xc: &self.xc, xd: &self.xd };
+        let x = State {
+            xc: &self.xc,
+            xd: &self.xd,
+        };
         let u = Inputs::new(&self.u, spec.input_offsets());
         let mut y = Outputs::new(&mut self.y, spec.output_offsets());
         self.block.outputs(&self.cx, &x, &u, &mut y);
@@ -162,7 +187,10 @@ impl Harness {
     pub fn update(&mut self) -> &[f64] {
         let spec = self.block.spec();
         let mut next = self.xd.clone();
-        let x = State { xc: &self.xc, xd: &self.xd };
+        let x = State {
+            xc: &self.xc,
+            xd: &self.xd,
+        };
         let u = Inputs::new(&self.u, spec.input_offsets());
         self.block.update(&self.cx, &x, &u, &mut next);
         self.xd = next;
@@ -173,8 +201,12 @@ impl Harness {
     /// Whether output `output` depends directly on input `input`.
     pub fn feedthrough(&self, input: &str, output: &str) -> bool {
         let spec = self.block.spec();
-        let i = spec.input_index(input).unwrap_or_else(|| panic!("no input `{input}`"));
-        let o = spec.output_index(output).unwrap_or_else(|| panic!("no output `{output}`"));
+        let i = spec
+            .input_index(input)
+            .unwrap_or_else(|| panic!("no input `{input}`"));
+        let o = spec
+            .output_index(output)
+            .unwrap_or_else(|| panic!("no output `{output}`"));
         spec.has_feedthrough(i, o)
     }
 
@@ -196,7 +228,8 @@ impl Harness {
         let n = self.xc.len();
         if n > 0 {
             let t = self.cx.t;
-            let (mut k1, mut k2, mut k3, mut k4) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            let (mut k1, mut k2, mut k3, mut k4) =
+                (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
             let mut tmp = vec![0.0; n];
             self.derivatives_at(&self.xc, t, &mut k1);
             for i in 0..n {

@@ -52,8 +52,15 @@ pub struct ParamError {
 impl ParamError {
     /// An error about the top-level field `field`.
     pub fn new(field: &str, message: impl Into<String>) -> Self {
-        let field = if field.is_empty() { Vec::new() } else { vec![PathSeg::Key(field.to_string())] };
-        ParamError { field, message: message.into() }
+        let field = if field.is_empty() {
+            Vec::new()
+        } else {
+            vec![PathSeg::Key(field.to_string())]
+        };
+        ParamError {
+            field,
+            message: message.into(),
+        }
     }
 
     /// An error about element `index` of the list field `field`.
@@ -70,7 +77,12 @@ impl fmt::Display for ParamError {
         if self.field.is_empty() {
             f.write_str(&self.message)
         } else {
-            write!(f, "parameter `{}`: {}", format_path(&self.field), self.message)
+            write!(
+                f,
+                "parameter `{}`: {}",
+                format_path(&self.field),
+                self.message
+            )
         }
     }
 }
@@ -109,7 +121,11 @@ pub struct BuildContext {
 
 impl Default for BuildContext {
     fn default() -> Self {
-        BuildContext { dt: 1e-3, sample_time: None, path: String::from("block") }
+        BuildContext {
+            dt: 1e-3,
+            sample_time: None,
+            path: String::from("block"),
+        }
     }
 }
 
@@ -145,7 +161,10 @@ pub fn parse<P: Params>(value: &serde_yaml::Value) -> Result<P, ParamError> {
                 _ => None,
             })
             .collect();
-        ParamError { field, message: e.into_inner().to_string() }
+        ParamError {
+            field,
+            message: e.into_inner().to_string(),
+        }
     })
 }
 
@@ -251,7 +270,11 @@ mod tests {
         let e = parse::<TestParams>(&v).unwrap_err();
         assert_eq!(
             e.field,
-            vec![PathSeg::Key("rows".into()), PathSeg::Index(1), PathSeg::Index(1)]
+            vec![
+                PathSeg::Key("rows".into()),
+                PathSeg::Index(1),
+                PathSeg::Index(1)
+            ]
         );
         assert!(e.message.contains("invalid type"), "{}", e.message);
         let v: serde_yaml::Value = serde_yaml::from_str("{ kk: 1 }").unwrap();

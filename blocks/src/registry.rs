@@ -22,14 +22,21 @@ pub struct KindInfo {
 
 impl std::fmt::Debug for KindInfo {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("KindInfo").field("name", &self.name).finish_non_exhaustive()
+        f.debug_struct("KindInfo")
+            .field("name", &self.name)
+            .finish_non_exhaustive()
     }
 }
 
 impl KindInfo {
     /// The registry entry of block type `B` under `name` with documentation `doc`.
     pub const fn of<B: FromParams>(name: &'static str, doc: &'static str) -> KindInfo {
-        KindInfo { name, doc, params: <B::Params as Params>::docs, build: params::build::<B> }
+        KindInfo {
+            name,
+            doc,
+            params: <B::Params as Params>::docs,
+            build: params::build::<B>,
+        }
     }
 
     /// The first line of the doc.
@@ -81,7 +88,9 @@ mod tests {
     #[test]
     fn every_kind_builds_with_its_defaults() {
         for k in kinds().iter().filter(|k| k.name != "subsystem") {
-            let b = k.build_default().unwrap_or_else(|e| panic!("{}: {e}", k.name));
+            let b = k
+                .build_default()
+                .unwrap_or_else(|e| panic!("{}: {e}", k.name));
             let spec = b.spec();
             for p in spec.inputs().iter().chain(spec.outputs()) {
                 assert!(p.width >= 1, "{}.{} has width 0", k.name, p.name);

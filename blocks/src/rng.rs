@@ -27,7 +27,12 @@ pub fn key(seed: u64, path: &str) -> u64 {
 /// 64 random bits for (`key`, `counter`, `stream`).
 #[inline]
 pub fn bits(key: u64, counter: u64, stream: u64) -> u64 {
-    mix64(key ^ mix64(counter.wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ stream.wrapping_mul(0xd1b5_4a32_d192_ed03)))
+    mix64(
+        key ^ mix64(
+            counter.wrapping_mul(0x9e37_79b9_7f4a_7c15)
+                ^ stream.wrapping_mul(0xd1b5_4a32_d192_ed03),
+        ),
+    )
 }
 
 /// Uniform on the open interval (0, 1).

@@ -13,5 +13,13 @@ pub mod values;
 
 /// Every kind, in the order `ferrolink blocks` lists them.
 pub(crate) fn all_kinds() -> Vec<KindInfo> {
-    [sources::KINDS, math::KINDS, routing::KINDS, dynamics::KINDS, discrete::KINDS, &[subsystem::KIND]].concat()
+    [
+        sources::KINDS,
+        math::KINDS,
+        routing::KINDS,
+        dynamics::KINDS,
+        discrete::KINDS,
+        &[subsystem::KIND],
+    ]
+    .concat()
 }

@@ -39,7 +39,10 @@ pub struct Subsystem {
 impl FromParams for Subsystem {
     type Params = SubsystemParams;
     fn from_params(_: SubsystemParams, _: &BuildContext) -> Result<Self, ParamError> {
-        Err(ParamError::new("", "a subsystem is expanded by the compiler from its `file`, not built as a block"))
+        Err(ParamError::new(
+            "",
+            "a subsystem is expanded by the compiler from its `file`, not built as a block",
+        ))
     }
 }
 

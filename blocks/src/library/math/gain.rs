@@ -59,9 +59,17 @@ impl FromParams for Gain {
             ScalarOrMatrix::Matrix(rows) => {
                 let m = check::matrix("k", rows)?;
                 if m.is_empty() {
-                    return Err(ParamError::new("k", "matrix must have at least one row and one column"));
+                    return Err(ParamError::new(
+                        "k",
+                        "matrix must have at least one row and one column",
+                    ));
                 }
-                (m.transpose().as_slice().to_vec(), false, m.ncols(), m.nrows())
+                (
+                    m.transpose().as_slice().to_vec(),
+                    false,
+                    m.ncols(),
+                    m.nrows(),
+                )
             }
         };
         let spec = BlockSpec::new()
@@ -87,7 +95,11 @@ impl Block for Gain {
         } else {
             let m = u.len();
             for (i, yi) in y.iter_mut().enumerate() {
-                *yi = self.k[i * m..(i + 1) * m].iter().zip(u).map(|(k, u)| k * u).sum();
+                *yi = self.k[i * m..(i + 1) * m]
+                    .iter()
+                    .zip(u)
+                    .map(|(k, u)| k * u)
+                    .sum();
             }
         }
     }
@@ -125,9 +137,13 @@ mod tests {
 
     #[test]
     fn rejects_bad_parameters_by_field() {
-        let e = Harness::of_kind("gain", "{ k: [[1, 2], [3]] }").err().unwrap();
+        let e = Harness::of_kind("gain", "{ k: [[1, 2], [3]] }")
+            .err()
+            .unwrap();
         assert_eq!(e.field, vec![PathSeg::Key("k".into()), PathSeg::Index(1)]);
-        let e = Harness::of_kind("gain", "{ k: 1, width: 0 }").err().unwrap();
+        let e = Harness::of_kind("gain", "{ k: 1, width: 0 }")
+            .err()
+            .unwrap();
         assert_eq!(e.field, vec![PathSeg::Key("width".into())]);
         let e = Harness::of_kind("gain", "{ k: .nan }").err().unwrap();
         assert_eq!(e.field, vec![PathSeg::Key("k".into())]);
