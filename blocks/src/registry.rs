@@ -7,6 +7,9 @@ use crate::contract::Block;
 use crate::library;
 use crate::params::{self, BuildContext, FromParams, ParamDoc, ParamError, Params};
 
+/// The constructor of a kind: parses the YAML `params` and builds the block.
+pub type BuildFn = fn(&serde_yaml::Value, &BuildContext) -> Result<Box<dyn Block>, ParamError>;
+
 /// A block kind as the registry knows it.
 #[derive(Clone, Copy)]
 pub struct KindInfo {
@@ -17,7 +20,7 @@ pub struct KindInfo {
     /// The parameter docs (name, unit, default, doc).
     pub params: fn() -> Vec<ParamDoc>,
     /// Parses the YAML `params` and builds the block.
-    pub build: fn(&serde_yaml::Value, &BuildContext) -> Result<Box<dyn Block>, ParamError>,
+    pub build: BuildFn,
 }
 
 impl std::fmt::Debug for KindInfo {

@@ -1,1 +1,23 @@
-//! placeholder
+//! ferrolink's compiler and simulator: diagram files in, a scheduled graph and a run out.
+//!
+//! ```text
+//! parse -> instantiate -> wire -> loops -> rates -> order -> plan -> Simulator::run
+//! ```
+//!
+//! Each pass lives in [`passes`], fails with every error it finds, and locates each at
+//! `file:line:col`. [`compile::compile_file`] runs them all; [`sim::Simulator`] runs the
+//! resulting [`Plan`] and hands every logged step to a [`recorder::Recorder`].
+
+pub mod compile;
+pub mod diag;
+pub mod locate;
+pub mod overrides;
+pub mod passes;
+pub mod recorder;
+pub mod sim;
+pub mod source;
+pub mod spec;
+
+pub use compile::{compile_file, compile_str, CompileError};
+pub use passes::plan::Plan;
+pub use sim::{Outcome, RunOptions, SimError, Simulator, Status};

@@ -2,5 +2,9 @@
 
 use crate::registry::KindInfo;
 
+pub mod demux;
+pub mod mux;
+pub mod select;
+
 /// The kinds of this group.
-pub(crate) const KINDS: &[KindInfo] = &[];
+pub(crate) const KINDS: &[KindInfo] = &[mux::KIND, demux::KIND, select::KIND];

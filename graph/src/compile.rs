@@ -1,0 +1,106 @@
+//! The compiler driver: the seven passes in order, each failing with all its errors.
+
+use std::path::Path;
+
+use crate::diag::{Diagnostic, Diagnostics};
+use crate::overrides::Override;
+use crate::passes::parse::Role;
+use crate::passes::plan::Plan;
+use crate::passes::{instantiate, loops, order, parse, plan, rates, wire};
+use crate::source::{FileId, Sources};
+use crate::spec::Doc;
+
+/// A failed compile: the errors, and the files read (for context).
+#[derive(Debug)]
+pub struct CompileError {
+    /// Every file read before the failure.
+    pub sources: Sources,
+    /// The errors of the failing pass.
+    pub diagnostics: Diagnostics,
+}
+
+impl std::fmt::Display for CompileError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.diagnostics.fmt(f)
+    }
+}
+
+impl std::error::Error for CompileError {}
+
+/// Parses `--set` arguments, reporting every bad one.
+pub fn parse_overrides(args: &[String]) -> Result<Vec<Override>, Diagnostics> {
+    let mut out = Vec::new();
+    let mut errors = Vec::new();
+    for a in args {
+        match Override::parse(a) {
+            Ok(o) => out.push(o),
+            Err(d) => errors.push(d),
+        }
+    }
+    if errors.is_empty() {
+        Ok(out)
+    } else {
+        Err(Diagnostics(errors))
+    }
+}
+
+/// Reads and compiles the diagram at `path` with `--set` overrides.
+pub fn compile_file(path: &Path, overrides: &[Override]) -> Result<Plan, CompileError> {
+    compile_file_as(path, overrides, Role::Diagram).map(|(p, _)| p)
+}
+
+/// Reads and compiles `path` in `role`, also returning the parsed top-level document
+/// (a test case needs its `expect`).
+pub fn compile_file_as(path: &Path, overrides: &[Override], role: Role) -> Result<(Plan, Doc), CompileError> {
+    let mut sources = Sources::new();
+    let display = path.display().to_string();
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) => {
+            return Err(CompileError {
+                sources,
+                diagnostics: Diagnostic::in_file(&display, format!("cannot read the diagram: {e}")).into(),
+            })
+        }
+    };
+    let canon = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
+    let file = sources.add(&canon, display, text);
+    compile_sources(sources, file, overrides, role)
+}
+
+/// Compiles diagram text held in memory; subsystem paths resolve against `base_dir`.
+pub fn compile_str(text: &str, name: &str, base_dir: &Path, overrides: &[Override]) -> Result<Plan, CompileError> {
+    let mut sources = Sources::new();
+    let file = sources.add(&base_dir.join(name), name.to_string(), text.to_string());
+    compile_sources(sources, file, overrides, Role::Diagram).map(|(p, _)| p)
+}
+
+fn compile_sources(sources: Sources, file: FileId, overrides: &[Override], role: Role) -> Result<(Plan, Doc), CompileError> {
+    let fail = |sources, diagnostics: Diagnostics| CompileError { sources, diagnostics: diagnostics.sorted() };
+    let doc = match parse::parse(&sources, file, role) {
+        Ok(d) => d,
+        Err(e) => return Err(fail(sources, e)),
+    };
+    let (sources, inst) = instantiate::instantiate(sources, doc.clone(), overrides);
+    let inst = match inst {
+        Ok(i) => i,
+        Err(e) => return Err(fail(sources, e)),
+    };
+    let wired = match wire::wire(&sources, inst) {
+        Ok(w) => w,
+        Err(e) => return Err(fail(sources, e)),
+    };
+    let port_graph = match loops::check_loops(&sources, &wired) {
+        Ok(g) => g,
+        Err(e) => return Err(fail(sources, e)),
+    };
+    let rates = match rates::rates(&sources, &wired) {
+        Ok(r) => r,
+        Err(e) => return Err(fail(sources, e)),
+    };
+    let schedule = order::order(&port_graph);
+    match plan::plan(sources, wired, rates, schedule) {
+        Ok(p) => Ok((p, doc)),
+        Err((sources, e)) => Err(fail(sources, e)),
+    }
+}

@@ -1,0 +1,468 @@
+//! Pass 2, instantiate: resolve parameters (`$name` references and `--set`
+//! overrides), expand subsystems into hierarchically named blocks, and build every block
+//! through the registry, which validates its typed parameters.
+
+use std::path::{Path, PathBuf};
+
+use serde_yaml::{Mapping, Value};
+
+use ferrolink_blocks::params::{format_path, PathSeg};
+use ferrolink_blocks::registry::{find_kind, kind_names};
+use ferrolink_blocks::{Block, BuildContext, KindInfo, SampleTime};
+
+use crate::diag::{one_of, Diagnostic, Diagnostics};
+use crate::overrides::{Override, Target};
+use crate::passes::parse::{self, serde_error, Role};
+use crate::spec::{BlockLog, Doc, Endpoint, LogSpec, PortDecl, SimSpec};
+use crate::source::{FileId, Sources};
+
+/// A block, built, with where it came from.
+pub struct Inst {
+    /// Hierarchical id, e.g. `roll.smc`.
+    pub path: String,
+    /// Its kind.
+    pub kind: &'static KindInfo,
+    /// The built block.
+    pub block: Box<dyn Block>,
+    /// File holding its entry.
+    pub file: FileId,
+    /// Index of its entry in that file's `blocks`.
+    pub entry: usize,
+    /// Parameters after substitution and overrides, as given to the constructor.
+    pub params: Value,
+    /// Its own `log:` setting.
+    pub log: Option<BlockLog>,
+}
+
+/// A subsystem instance: a boundary whose ports the wire pass resolves away.
+#[derive(Debug, Clone)]
+pub struct SubInst {
+    /// Hierarchical id, e.g. `roll`.
+    pub path: String,
+    /// File holding the instance entry.
+    pub file: FileId,
+    /// Index of the entry in that file's `blocks`.
+    pub entry: usize,
+    /// The subsystem's own file.
+    pub inner: FileId,
+    /// Declared inports.
+    pub inports: Vec<PortDecl>,
+    /// Declared outports.
+    pub outports: Vec<PortDecl>,
+}
+
+/// A wire as written, in the scope of the file that holds it.
+#[derive(Debug, Clone)]
+pub struct RawWire {
+    /// Prefix of the scope: `` at top level, `roll.` inside instance `roll`.
+    pub scope: String,
+    /// File holding the connection.
+    pub file: FileId,
+    /// Index of the connection entry.
+    pub conn: usize,
+    /// Source endpoint.
+    pub src: Endpoint,
+    /// Destination endpoint.
+    pub dst: Endpoint,
+}
+
+/// The output of the pass.
+pub struct Instantiated {
+    /// `sim`, after overrides.
+    pub sim: SimSpec,
+    /// The diagram's `log`.
+    pub log: LogSpec,
+    /// Every block, in file order with subsystems expanded in place.
+    pub blocks: Vec<Inst>,
+    /// Every subsystem instance.
+    pub subs: Vec<SubInst>,
+    /// Every wire of every file.
+    pub wires: Vec<RawWire>,
+    /// Top-level parameters after overrides.
+    pub params: Vec<(String, Value)>,
+}
+
+fn key(s: &str) -> PathSeg {
+    PathSeg::Key(s.to_string())
+}
+
+struct Var {
+    name: String,
+    value: Value,
+}
+
+struct Walker<'o> {
+    sources: Sources,
+    overrides: &'o [Override],
+    used: Vec<bool>,
+    errors: Vec<Diagnostic>,
+    dt: f64,
+    blocks: Vec<Inst>,
+    subs: Vec<SubInst>,
+    wires: Vec<RawWire>,
+}
+
+/// Runs the pass on the parsed diagram `doc`. Subsystem files are read into `sources`.
+pub fn instantiate(sources: Sources, doc: Doc, overrides: &[Override]) -> (Sources, Result<Instantiated, Diagnostics>) {
+    let mut w = Walker {
+        sources,
+        overrides,
+        used: vec![false; overrides.len()],
+        errors: Vec::new(),
+        dt: 1e-3,
+        blocks: Vec::new(),
+        subs: Vec::new(),
+        wires: Vec::new(),
+    };
+    let sim = w.apply_sim_overrides(doc.sim.clone().expect("the parse pass requires `sim` in a diagram"));
+    w.dt = sim.dt;
+    let params = w.top_params(&doc);
+    let vars: Vec<Var> = params.iter().map(|(n, v)| Var { name: n.clone(), value: v.clone() }).collect();
+    let root = w.sources.get(doc.file).path.clone();
+    let mut stack = vec![canonical(&root)];
+    w.expand(&doc, "", &vars, &mut stack);
+    w.report_unused_overrides();
+    let Walker { sources, errors, blocks, subs, wires, .. } = w;
+    if errors.is_empty() {
+        (sources, Ok(Instantiated { sim, log: doc.log, blocks, subs, wires, params }))
+    } else {
+        (sources, Err(Diagnostics(errors)))
+    }
+}
+
+fn canonical(p: &Path) -> PathBuf {
+    std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf())
+}
+
+impl Walker<'_> {
+    fn apply_sim_overrides(&mut self, sim: SimSpec) -> SimSpec {
+        let mut value = serde_yaml::to_value(&sim).expect("SimSpec serializes");
+        let mut touched = Vec::new();
+        for (i, o) in self.overrides.iter().enumerate() {
+            if let Target::Sim(field) = &o.target {
+                self.used[i] = true;
+                value[field.as_str()] = o.value.clone();
+                touched.push(o);
+            }
+        }
+        if touched.is_empty() {
+            return sim;
+        }
+        match serde_path_to_error::deserialize::<_, SimSpec>(value) {
+            Ok(s) if s.dt.is_finite() && s.dt > 0.0 && s.stop.is_finite() && s.stop >= 0.0 => s,
+            Ok(_) => {
+                let arg = &touched[0].arg;
+                self.errors.push(Diagnostic::on_command_line(arg, "`sim.dt` must be > 0 and `sim.stop` >= 0"));
+                sim
+            }
+            Err(e) => {
+                let field = e.path().to_string();
+                let arg = touched.iter().find(|o| matches!(&o.target, Target::Sim(f) if *f == field)).unwrap_or(&touched[0]);
+                self.errors.push(Diagnostic::on_command_line(&arg.arg, format!("sim: {}", e.into_inner())));
+                sim
+            }
+        }
+    }
+
+    fn top_params(&mut self, doc: &Doc) -> Vec<(String, Value)> {
+        let mut params = doc.params.clone();
+        for (i, o) in self.overrides.iter().enumerate() {
+            if let Target::Param(name) = &o.target {
+                self.used[i] = true;
+                match params.iter_mut().find(|(n, _)| n == name) {
+                    Some((_, v)) => *v = o.value.clone(),
+                    None => {
+                        let names: Vec<&str> = params.iter().map(|(n, _)| n.as_str()).collect();
+                        let mut d = Diagnostic::on_command_line(&o.arg, format!("the diagram has no parameter `{name}`"))
+                            .suggest(name, names.iter().copied());
+                        d = if names.is_empty() {
+                            d.note("the diagram declares no `params`; to set a block parameter write `block.param=value`")
+                        } else {
+                            d.note(format!("diagram parameters: {}", one_of(&names)))
+                        };
+                        self.errors.push(d);
+                    }
+                }
+            }
+        }
+        // A parameter may refer to earlier ones.
+        let mut resolved: Vec<(String, Value)> = Vec::new();
+        for (name, v) in params {
+            let vars: Vec<Var> = resolved.iter().map(|(n, v)| Var { name: n.clone(), value: v.clone() }).collect();
+            let v = self.substitute(&v, &vars, doc.file, &mut vec![key("params"), key(&name)]);
+            resolved.push((name, v));
+        }
+        resolved
+    }
+
+    /// Replaces every `$name` string in `v` by the variable's value.
+    fn substitute(&mut self, v: &Value, vars: &[Var], file: FileId, path: &mut Vec<PathSeg>) -> Value {
+        match v {
+            Value::String(s) if s.starts_with('$') => {
+                let name = &s[1..];
+                match vars.iter().find(|x| x.name == name) {
+                    Some(x) => x.value.clone(),
+                    None => {
+                        let names: Vec<&str> = vars.iter().map(|x| x.name.as_str()).collect();
+                        let d = Diagnostic::at(&self.sources, file, path, false, format!("unknown parameter `${name}`"))
+                            .suggest(name, names.iter().copied())
+                            .note(format!("parameters in scope here: {}", one_of(&names)));
+                        self.errors.push(d);
+                        v.clone()
+                    }
+                }
+            }
+            Value::Sequence(items) => Value::Sequence(
+                items
+                    .iter()
+                    .enumerate()
+                    .map(|(i, it)| {
+                        path.push(PathSeg::Index(i));
+                        let r = self.substitute(it, vars, file, path);
+                        path.pop();
+                        r
+                    })
+                    .collect(),
+            ),
+            Value::Mapping(m) => {
+                let mut out = Mapping::new();
+                for (k, it) in m {
+                    path.push(key(k.as_str().unwrap_or_default()));
+                    out.insert(k.clone(), self.substitute(it, vars, file, path));
+                    path.pop();
+                }
+                Value::Mapping(out)
+            }
+            other => other.clone(),
+        }
+    }
+
+    /// Applies the `--set` overrides of block `path` to `params`; returns the overrides
+    /// that applied, by parameter name.
+    fn block_overrides(&mut self, path: &str, params: &mut Value) -> Vec<(String, String)> {
+        let mut applied = Vec::new();
+        for (i, o) in self.overrides.iter().enumerate() {
+            if let Target::Block { path: p, param } = &o.target {
+                if p == path {
+                    self.used[i] = true;
+                    if !params.is_mapping() {
+                        *params = Value::Mapping(Mapping::new());
+                    }
+                    params[param.as_str()] = o.value.clone();
+                    applied.push((param.clone(), o.arg.clone()));
+                }
+            }
+        }
+        applied
+    }
+
+    fn expand(&mut self, doc: &Doc, prefix: &str, vars: &[Var], stack: &mut Vec<PathBuf>) {
+        for entry in &doc.blocks {
+            let path = format!("{prefix}{}", entry.id);
+            let bpath = vec![key("blocks"), PathSeg::Index(entry.index)];
+            let mut ppath = bpath.clone();
+            ppath.push(key("params"));
+            let mut params = self.substitute(&entry.params, vars, doc.file, &mut ppath.clone());
+            let overridden = self.block_overrides(&path, &mut params);
+            if entry.kind == "subsystem" {
+                self.expand_subsystem(doc, entry, &path, params, &overridden, stack);
+                continue;
+            }
+            let Some(kind) = find_kind(&entry.kind) else {
+                let names = kind_names();
+                let mut kp = bpath.clone();
+                kp.push(key("kind"));
+                let d = Diagnostic::at(&self.sources, doc.file, &kp, false, format!("unknown block kind `{}`", entry.kind))
+                    .suggest(&entry.kind, names.iter().copied())
+                    .note(format!("valid kinds: {}", names.join(", ")))
+                    .help("`ferrolink blocks` lists every kind with its ports and parameters");
+                self.errors.push(d);
+                continue;
+            };
+            let cx = BuildContext { dt: self.dt, sample_time: entry.sample_time, path: path.clone() };
+            match (kind.build)(&params, &cx) {
+                Ok(block) => {
+                    if let Some(msg) = sample_time_conflict(block.as_ref(), entry.sample_time, &entry.kind) {
+                        let mut sp = bpath.clone();
+                        sp.push(key("sample_time"));
+                        self.errors.push(Diagnostic::at(&self.sources, doc.file, &sp, false, msg));
+                    }
+                    self.blocks.push(Inst {
+                        path,
+                        kind,
+                        block,
+                        file: doc.file,
+                        entry: entry.index,
+                        params,
+                        log: entry.log,
+                    });
+                }
+                Err(e) => {
+                    let what = format!("parameter of `{}` (kind `{}`)", path, entry.kind);
+                    let field = format_path(&e.field);
+                    let d = match overridden.iter().find(|(p, _)| e.field.first() == Some(&key(p))) {
+                        Some((_, arg)) => Diagnostic::on_command_line(arg, format!("{what} `{field}`: {}", e.message)),
+                        None => {
+                            let mut fp = ppath.clone();
+                            fp.extend(e.field.iter().cloned());
+                            let mut d = serde_error(&self.sources, doc.file, &fp, &e.message, &what);
+                            if !e.message.starts_with("unknown field") && !e.field.is_empty() {
+                                d.message = format!("{what} `{field}`: {}", e.message);
+                            }
+                            if let Some(PathSeg::Key(k)) = e.field.first() {
+                                if let Some(Value::String(s)) = entry.params.get(k.as_str()) {
+                                    if s.starts_with('$') {
+                                        d = d.note(format!("`{s}` is {}", yaml_inline(&params[k.as_str()])));
+                                    }
+                                }
+                            }
+                            d
+                        }
+                    };
+                    let names: Vec<String> = (kind.params)().iter().map(|p| p.name.to_string()).collect();
+                    let d = if e.message.starts_with("unknown field") {
+                        d.help(format!("`ferrolink blocks {}` documents them", entry.kind))
+                    } else if e.field.is_empty() {
+                        d.note(format!("parameters of `{}`: {}", entry.kind, one_of(&names)))
+                    } else {
+                        d
+                    };
+                    self.errors.push(d);
+                }
+            }
+        }
+        for c in &doc.connections {
+            for dst in &c.dsts {
+                self.wires.push(RawWire {
+                    scope: prefix.to_string(),
+                    file: doc.file,
+                    conn: c.index,
+                    src: c.src.clone(),
+                    dst: dst.clone(),
+                });
+            }
+        }
+    }
+
+    fn expand_subsystem(
+        &mut self,
+        doc: &Doc,
+        entry: &crate::spec::BlockEntry,
+        path: &str,
+        params: Value,
+        overridden: &[(String, String)],
+        stack: &mut Vec<PathBuf>,
+    ) {
+        let fpath = [key("blocks"), PathSeg::Index(entry.index), key("file")];
+        let rel = entry.file.clone().unwrap_or_default();
+        let including = self.sources.get(doc.file).path.clone();
+        let full = including.parent().unwrap_or(Path::new(".")).join(&rel);
+        let canon = canonical(&full);
+        if let Some(pos) = stack.iter().position(|p| *p == canon) {
+            let chain: Vec<String> = stack[pos..].iter().chain(std::iter::once(&canon)).map(|p| p.display().to_string()).collect();
+            let d = Diagnostic::at(&self.sources, doc.file, &fpath, false, format!("recursive subsystem: `{rel}` includes itself"))
+                .note(format!("inclusion chain: {}", chain.join(" -> ")));
+            self.errors.push(d);
+            return;
+        }
+        let inner = match self.sources.find(&canon) {
+            Some(id) => id,
+            None => match std::fs::read_to_string(&full) {
+                Ok(text) => {
+                    let display = display_path(&self.sources.get(doc.file).display, &rel);
+                    self.sources.add(&canon, display, text)
+                }
+                Err(e) => {
+                    let d = Diagnostic::at(&self.sources, doc.file, &fpath, false, format!("cannot read subsystem file `{rel}`: {e}"))
+                        .note(format!("looked for {}", full.display()))
+                        .help("paths are relative to the file that includes the subsystem");
+                    self.errors.push(d);
+                    return;
+                }
+            },
+        };
+        let sub = match parse::parse(&self.sources, inner, Role::Subsystem) {
+            Ok(d) => d,
+            Err(ds) => {
+                self.errors.extend(ds.0);
+                return;
+            }
+        };
+        // Inner scope: the declared parameters, set by the instance or defaulted.
+        let declared: Vec<&str> = sub.params.iter().map(|(n, _)| n.as_str()).collect();
+        let mut vars: Vec<Var> = Vec::new();
+        if let Value::Mapping(m) = &params {
+            for (k, _) in m {
+                let name = k.as_str().unwrap_or_default();
+                if !declared.contains(&name) {
+                    let msg = format!("subsystem `{path}` ({rel}) has no parameter `{name}`");
+                    let d = match overridden.iter().find(|(p, _)| p == name) {
+                        Some((_, arg)) => Diagnostic::on_command_line(arg, msg),
+                        None => {
+                            let mut p = vec![key("blocks"), PathSeg::Index(entry.index), key("params"), key(name)];
+                            Diagnostic::at(&self.sources, doc.file, &p.split_off(0), true, msg)
+                        }
+                    };
+                    self.errors.push(d.suggest(name, declared.iter().copied()).note(format!("declared parameters: {}", one_of(&declared))));
+                }
+            }
+        }
+        for (name, default) in &sub.params {
+            let value = params.get(name.as_str()).cloned().unwrap_or_else(|| default.clone());
+            if value.is_null() {
+                let d = Diagnostic::at(&self.sources, doc.file, &[key("blocks"), PathSeg::Index(entry.index)], false,
+                    format!("subsystem `{path}` needs parameter `{name}` (it has no default in {rel})"));
+                self.errors.push(d);
+            }
+            vars.push(Var { name: name.clone(), value });
+        }
+        self.subs.push(SubInst {
+            path: path.to_string(),
+            file: doc.file,
+            entry: entry.index,
+            inner,
+            inports: sub.inports.clone(),
+            outports: sub.outports.clone(),
+        });
+        stack.push(canon);
+        self.expand(&sub, &format!("{path}."), &vars, stack);
+        stack.pop();
+    }
+
+    fn report_unused_overrides(&mut self) {
+        let paths: Vec<String> = self.blocks.iter().map(|b| b.path.clone()).chain(self.subs.iter().map(|s| s.path.clone())).collect();
+        for (i, o) in self.overrides.iter().enumerate() {
+            if self.used[i] {
+                continue;
+            }
+            if let Target::Block { path, .. } = &o.target {
+                let d = Diagnostic::on_command_line(&o.arg, format!("the diagram has no block `{path}`"))
+                    .suggest(path, paths.iter().map(String::as_str));
+                self.errors.push(d);
+            }
+        }
+    }
+}
+
+/// A generic check of the sample time a diagram gave against what the block declared:
+/// the block must have honoured it, and state must match the kind of time.
+fn sample_time_conflict(block: &dyn Block, asked: Option<SampleTime>, kind: &str) -> Option<String> {
+    let spec = block.spec();
+    let st = spec.sample();
+    if spec.n_continuous() > 0 && st.is_discrete() {
+        return Some(format!("`{kind}` has continuous state and cannot run at a discrete sample time"));
+    }
+    match asked {
+        Some(a) if a != st => Some(format!("`{kind}` does not take a `sample_time` (it is {st})")),
+        _ => None,
+    }
+}
+
+fn display_path(including: &str, rel: &str) -> String {
+    let base = Path::new(including).parent().unwrap_or(Path::new(""));
+    base.join(rel).display().to_string()
+}
+
+fn yaml_inline(v: &Value) -> String {
+    serde_yaml::to_string(v).map(|s| s.trim_end().replace('\n', " ")).unwrap_or_default()
+}

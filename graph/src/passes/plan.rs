@@ -1,0 +1,258 @@
+//! Pass 7, plan: the immutable result of compiling. Buffer offsets, state ranges,
+//! gather lists, the schedule, rates and the log plan, so the run loop does no look-ups.
+
+use std::ops::Range;
+
+use ferrolink_blocks::params::PathSeg;
+use ferrolink_blocks::rng;
+use ferrolink_blocks::Block;
+
+use crate::diag::{Diagnostic, Diagnostics};
+use crate::passes::rates::Rate;
+use crate::passes::wire::{PortWire, Wired};
+use crate::source::{FileId, Sources};
+use crate::spec::{BlockLog, SignalSelection, SimSpec};
+
+/// A contiguous copy `len` elements from the signal buffer into the input buffer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Gather {
+    /// Start in the signal buffer.
+    pub src: usize,
+    /// Start in the input buffer.
+    pub dst: usize,
+    /// Number of elements.
+    pub len: usize,
+}
+
+/// One block as the run loop sees it.
+pub struct PlannedBlock {
+    /// Hierarchical id.
+    pub path: String,
+    /// Kind name.
+    pub kind: &'static str,
+    /// The block.
+    pub block: Box<dyn Block>,
+    /// When it is evaluated.
+    pub rate: Rate,
+    /// Its outputs in the signal buffer (ports concatenated).
+    pub outputs: Range<usize>,
+    /// Its inputs in the input buffer.
+    pub inputs: Range<usize>,
+    /// Its continuous state.
+    pub xc: Range<usize>,
+    /// Its discrete state.
+    pub xd: Range<usize>,
+    /// Its gathers in [`Plan::gathers`].
+    pub gathers: Range<usize>,
+    /// Random key: hash of the seed and the path.
+    pub key: u64,
+    /// Parameters as built (after `$name` and `--set`).
+    pub params: serde_yaml::Value,
+    /// Log every N-th step, or not at all.
+    pub log_every: Option<u64>,
+    /// Which output ports are logged (all when the selection names the block).
+    pub log_ports: Vec<bool>,
+    /// File and entry index, for messages.
+    pub file: FileId,
+    /// Index of the entry in that file's `blocks`.
+    pub entry: usize,
+}
+
+/// A subsystem instance, kept for drawing and inspection.
+#[derive(Debug, Clone)]
+pub struct SubsystemInfo {
+    /// Hierarchical id.
+    pub path: String,
+    /// The subsystem file as displayed.
+    pub file: String,
+}
+
+/// The compiled diagram.
+pub struct Plan {
+    /// Every file read.
+    pub sources: Sources,
+    /// `sim` after overrides.
+    pub sim: SimSpec,
+    /// The stop time in steps.
+    pub stop_steps: u64,
+    /// Top-level parameters after overrides.
+    pub params: Vec<(String, serde_yaml::Value)>,
+    /// Blocks, in file order.
+    pub blocks: Vec<PlannedBlock>,
+    /// All gathers, grouped by block.
+    pub gathers: Vec<Gather>,
+    /// Block indices in evaluation order (a block may appear twice, see the order pass).
+    pub schedule: Vec<usize>,
+    /// Length of the signal buffer.
+    pub n_signals: usize,
+    /// Length of the input buffer.
+    pub n_inputs: usize,
+    /// Number of continuous states.
+    pub n_xc: usize,
+    /// Number of discrete states.
+    pub n_xd: usize,
+    /// The block graph (port-level wires), for drawing.
+    pub graph: petgraph::stable_graph::StableDiGraph<usize, PortWire>,
+    /// Subsystem instances.
+    pub subsystems: Vec<SubsystemInfo>,
+}
+
+impl Plan {
+    /// The block called `path`.
+    pub fn block_index(&self, path: &str) -> Option<usize> {
+        self.blocks.iter().position(|b| b.path == path)
+    }
+
+    /// The signal-buffer range of output `port` of block `b`.
+    pub fn output_range(&self, b: usize, port: usize) -> Range<usize> {
+        let pb = &self.blocks[b];
+        let offs = pb.block.spec().output_offsets();
+        pb.outputs.start + offs[port]..pb.outputs.start + offs[port + 1]
+    }
+
+    /// Resolves `block.port` to (block, port).
+    pub fn find_signal(&self, name: &str) -> Option<(usize, usize)> {
+        let (b, p) = name.rsplit_once('.')?;
+        let bi = self.block_index(b)?;
+        let pi = self.blocks[bi].block.spec().output_index(p)?;
+        Some((bi, pi))
+    }
+}
+
+/// Runs the pass.
+pub fn plan(
+    sources: Sources,
+    w: Wired,
+    rates: Vec<Rate>,
+    schedule: Vec<usize>,
+) -> Result<Plan, (Sources, Diagnostics)> {
+    let stop_steps = (w.sim.stop / w.sim.dt).round() as u64;
+    let (mut ns, mut ni, mut nxc, mut nxd) = (0, 0, 0, 0);
+    // Start of every output port in the signal buffer: blocks' outputs are contiguous,
+    // in file order.
+    let mut port_start: Vec<Vec<usize>> = Vec::with_capacity(w.blocks.len());
+    for b in &w.blocks {
+        port_start.push(b.block.spec().output_offsets().iter().map(|o| ns + o).collect());
+        ns += b.block.spec().output_width();
+    }
+    let mut gathers: Vec<Gather> = Vec::new();
+    let mut blocks = Vec::with_capacity(w.blocks.len());
+    let mut errors = Vec::new();
+    let selection = log_selection(&sources, &w, &mut errors);
+    let default_every = w.log.every;
+    for (bi, (inst, rate)) in w.blocks.into_iter().zip(rates).enumerate() {
+        let spec = inst.block.spec();
+        let inputs = ni..ni + spec.input_width();
+        let g0 = gathers.len();
+        for (pi, elems) in w.drivers[bi].iter().enumerate() {
+            let base = ni + spec.input_offsets()[pi];
+            for (e, d) in elems.iter().enumerate() {
+                let src = port_start[d.block][d.port] + d.elem;
+                let dst = base + e;
+                // Coalesce runs of consecutive elements into one copy (within this block).
+                let own = gathers.len() > g0;
+                match gathers.last_mut() {
+                    Some(g) if own && g.src + g.len == src && g.dst + g.len == dst => g.len += 1,
+                    _ => gathers.push(Gather { src, dst, len: 1 }),
+                }
+            }
+        }
+        ni += spec.input_width();
+        let xc = nxc..nxc + spec.n_continuous();
+        nxc += spec.n_continuous();
+        let xd = nxd..nxd + spec.n_discrete();
+        nxd += spec.n_discrete();
+        let (log_every, log_ports) = match (&selection[bi], inst.log) {
+            (_, Some(BlockLog::Off)) => (None, vec![false; spec.outputs().len()]),
+            (Some(ports), Some(BlockLog::Every(n))) => (Some(n), ports.clone()),
+            (Some(ports), None) => (Some(default_every), ports.clone()),
+            (None, _) => (None, vec![false; spec.outputs().len()]),
+        };
+        let outputs = port_start[bi][0]..port_start[bi][0] + spec.output_width();
+        blocks.push(PlannedBlock {
+            key: rng::key(w.sim.seed, &inst.path),
+            path: inst.path,
+            kind: inst.kind.name,
+            block: inst.block,
+            rate,
+            outputs,
+            inputs,
+            xc,
+            xd,
+            gathers: g0..gathers.len(),
+            params: inst.params,
+            log_every,
+            log_ports,
+            file: inst.file,
+            entry: inst.entry,
+        });
+    }
+    if !errors.is_empty() {
+        return Err((sources, Diagnostics(errors)));
+    }
+    let subsystems = w
+        .subs
+        .iter()
+        .map(|s| SubsystemInfo { path: s.path.clone(), file: sources.get(s.inner).display.clone() })
+        .collect();
+    Ok(Plan {
+        sources,
+        sim: w.sim,
+        stop_steps,
+        params: w.params,
+        blocks,
+        gathers,
+        schedule,
+        n_signals: ns,
+        n_inputs: ni,
+        n_xc: nxc,
+        n_xd: nxd,
+        graph: w.graph,
+        subsystems,
+    })
+}
+
+/// Which ports of each block the `log.signals` selection names (`None`: not logged).
+fn log_selection(sources: &Sources, w: &Wired, errors: &mut Vec<Diagnostic>) -> Vec<Option<Vec<bool>>> {
+    let all = |b: &crate::passes::instantiate::Inst| vec![true; b.block.spec().outputs().len()];
+    match &w.log.signals {
+        SignalSelection::All => w.blocks.iter().map(|b| Some(all(b))).collect(),
+        SignalSelection::List(names) => {
+            let mut sel: Vec<Option<Vec<bool>>> = vec![None; w.blocks.len()];
+            for (i, name) in names.iter().enumerate() {
+                let found = if let Some(b) = w.blocks.iter().position(|b| b.path == *name) {
+                    sel[b] = Some(all(&w.blocks[b]));
+                    true
+                } else if let Some((bp, port)) = name.rsplit_once('.') {
+                    match w.blocks.iter().position(|b| b.path == bp) {
+                        Some(b) => match w.blocks[b].block.spec().output_index(port) {
+                            Some(p) => {
+                                let n = w.blocks[b].block.spec().outputs().len();
+                                sel[b].get_or_insert_with(|| vec![false; n])[p] = true;
+                                true
+                            }
+                            None => false,
+                        },
+                        None => false,
+                    }
+                } else {
+                    false
+                };
+                if !found {
+                    let names: Vec<String> = w
+                        .blocks
+                        .iter()
+                        .flat_map(|b| b.block.spec().outputs().iter().map(move |p| format!("{}.{}", b.path, p.name)))
+                        .collect();
+                    let path = [PathSeg::Key("log".into()), PathSeg::Key("signals".into()), PathSeg::Index(i)];
+                    let root = sources.files().first().map_or(FileId(0), |_| FileId(0));
+                    errors.push(
+                        Diagnostic::at(sources, root, &path, false, format!("no block or output `{name}` to log"))
+                            .suggest(name, names.iter().map(String::as_str)),
+                    );
+                }
+            }
+            sel
+        }
+    }
+}

@@ -1,0 +1,95 @@
+//! The recorder interface: what the run loop hands to a log, and two recorders that keep
+//! nothing or keep everything in memory. The MCAP recorder implements the same trait.
+
+use crate::passes::plan::Plan;
+use crate::sim::Outcome;
+
+/// An error from a recorder (disk full, writer thread gone, ...).
+pub type RecordError = Box<dyn std::error::Error + Send + Sync>;
+
+/// Receives the signals of every logged step.
+pub trait Recorder {
+    /// Called once before the first step.
+    fn begin(&mut self, _plan: &Plan) -> Result<(), RecordError> {
+        Ok(())
+    }
+
+    /// Called at step `step` (time `step·dt`) when at least one block is due; `signals`
+    /// is the whole signal buffer, laid out as [`Plan`] says. Blocks decide by
+    /// `log_every` themselves.
+    fn record(&mut self, plan: &Plan, step: u64, signals: &[f64]) -> Result<(), RecordError>;
+
+    /// Called once at the end, whether the run completed or failed.
+    fn end(&mut self, _plan: &Plan, _outcome: &Outcome) -> Result<(), RecordError> {
+        Ok(())
+    }
+}
+
+/// Keeps nothing.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct NullRecorder;
+
+impl Recorder for NullRecorder {
+    fn record(&mut self, _: &Plan, _: u64, _: &[f64]) -> Result<(), RecordError> {
+        Ok(())
+    }
+}
+
+/// Keeps the whole signal buffer of every `every`-th step in memory, preallocated for
+/// the planned run so recording does not reallocate.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct MemoryRecorder {
+    every: u64,
+    width: usize,
+    /// Steps recorded.
+    pub steps: Vec<u64>,
+    /// Signal buffers, concatenated (`steps.len() × width`).
+    pub data: Vec<f64>,
+}
+
+impl MemoryRecorder {
+    /// Records every `every`-th step (≥ 1).
+    pub fn new(every: u64) -> Self {
+        MemoryRecorder { every: every.max(1), ..Default::default() }
+    }
+
+    /// The signal buffer at the `i`-th recorded step.
+    pub fn row(&self, i: usize) -> &[f64] {
+        &self.data[i * self.width..(i + 1) * self.width]
+    }
+
+    /// The time series of output `port` of block `block` (element `elem`), with times.
+    pub fn series(&self, plan: &Plan, block: usize, port: usize, elem: usize) -> Vec<(f64, f64)> {
+        let idx = plan.output_range(block, port).start + elem;
+        self.steps.iter().enumerate().map(|(i, &k)| (k as f64 * plan.sim.dt, self.row(i)[idx])).collect()
+    }
+
+    /// The series of a signal named `block.port` or `block.port[i]`.
+    pub fn named(&self, plan: &Plan, name: &str) -> Option<Vec<(f64, f64)>> {
+        let (base, elem) = match name.strip_suffix(']').and_then(|n| n.rsplit_once('[')) {
+            Some((b, e)) => (b, e.parse().ok()?),
+            None => (name, 0),
+        };
+        let (b, p) = plan.find_signal(base)?;
+        let width = plan.blocks[b].block.spec().outputs()[p].width;
+        (elem < width).then(|| self.series(plan, b, p, elem))
+    }
+}
+
+impl Recorder for MemoryRecorder {
+    fn begin(&mut self, plan: &Plan) -> Result<(), RecordError> {
+        self.width = plan.n_signals;
+        let n = (plan.stop_steps / self.every + 1) as usize;
+        self.steps.reserve(n);
+        self.data.reserve(n * self.width);
+        Ok(())
+    }
+
+    fn record(&mut self, _: &Plan, step: u64, signals: &[f64]) -> Result<(), RecordError> {
+        if step % self.every == 0 {
+            self.steps.push(step);
+            self.data.extend_from_slice(signals);
+        }
+        Ok(())
+    }
+}

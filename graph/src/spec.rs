@@ -1,0 +1,198 @@
+//! The diagram file as parsed: sections, block entries, connections, endpoints.
+//!
+//! These types are the output of the parse pass; nothing here is validated beyond its
+//! shape (kinds, ports and widths are checked by later passes).
+
+use ferrolink_blocks::SampleTime;
+use serde::Deserialize;
+
+use crate::source::FileId;
+
+/// The integration method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SolverKind {
+    /// Classical fixed-step Runge-Kutta, 4th order (the default).
+    Rk4,
+    /// Forward Euler, 1st order.
+    Euler,
+    /// Adaptive Dormand-Prince 5(4) with `rtol`/`atol`, landing on every sample hit.
+    Dp45,
+}
+
+impl std::fmt::Display for SolverKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            SolverKind::Rk4 => "rk4",
+            SolverKind::Euler => "euler",
+            SolverKind::Dp45 => "dp45",
+        })
+    }
+}
+
+/// The `sim` section.
+#[derive(Debug, Clone, PartialEq, Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimSpec {
+    /// Base step in seconds: the fixed step of rk4/euler, the grid of every sample time
+    /// and of the log.
+    pub dt: f64,
+    /// Stop time in seconds (rounded to the grid).
+    pub stop: f64,
+    /// Integration method.
+    #[serde(default = "default_solver")]
+    pub solver: SolverKind,
+    /// Relative tolerance of dp45.
+    #[serde(default = "default_rtol")]
+    pub rtol: f64,
+    /// Absolute tolerance of dp45.
+    #[serde(default = "default_atol")]
+    pub atol: f64,
+    /// Seed of every random block.
+    #[serde(default)]
+    pub seed: u64,
+}
+
+fn default_solver() -> SolverKind {
+    SolverKind::Rk4
+}
+fn default_rtol() -> f64 {
+    1e-6
+}
+fn default_atol() -> f64 {
+    1e-9
+}
+
+/// Which signals the log holds.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SignalSelection {
+    /// Every output port of every block.
+    All,
+    /// Only these `block.port` (or `block` for all its ports) names.
+    List(Vec<String>),
+}
+
+/// The `log` section.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogSpec {
+    /// Log every N-th step (1 = every step).
+    pub every: u64,
+    /// Which signals.
+    pub signals: SignalSelection,
+}
+
+impl Default for LogSpec {
+    fn default() -> Self {
+        LogSpec { every: 1, signals: SignalSelection::All }
+    }
+}
+
+/// A block's own `log:` setting.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BlockLog {
+    /// `log: false`: not logged.
+    Off,
+    /// `log: { every: N }`: logged every N-th step.
+    Every(u64),
+}
+
+/// A declared inport or outport of a subsystem file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PortDecl {
+    /// Port name.
+    pub name: String,
+    /// Width.
+    pub width: usize,
+    /// Index in the `inports`/`outports` mapping (for locating it).
+    pub index: usize,
+}
+
+/// One entry of `blocks`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BlockEntry {
+    /// Position in the `blocks` list.
+    pub index: usize,
+    /// The id, unique in its file.
+    pub id: String,
+    /// The kind name.
+    pub kind: String,
+    /// The raw `params` mapping (Null when absent).
+    pub params: serde_yaml::Value,
+    /// The `sample_time`, if written.
+    pub sample_time: Option<SampleTime>,
+    /// The `file` of a subsystem.
+    pub file: Option<String>,
+    /// The block's own log setting.
+    pub log: Option<BlockLog>,
+}
+
+/// Element selection on an endpoint: `[3]`, `[2..5]` (half-open) or `[2..=4]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Selection {
+    /// First element.
+    pub start: usize,
+    /// One past the last element.
+    pub end: usize,
+}
+
+/// One side of a wire: `block.port` with an optional selection.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Endpoint {
+    /// Block id (or `in`/`out` inside a subsystem file).
+    pub block: String,
+    /// Port name.
+    pub port: String,
+    /// Element selection.
+    pub sel: Option<Selection>,
+    /// Character offset of the endpoint in the connection text.
+    pub offset: usize,
+    /// Character length of the endpoint text.
+    pub len: usize,
+}
+
+impl std::fmt::Display for Endpoint {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}.{}", self.block, self.port)?;
+        match self.sel {
+            Some(s) if s.end == s.start + 1 => write!(f, "[{}]", s.start),
+            Some(s) => write!(f, "[{}..{}]", s.start, s.end),
+            None => Ok(()),
+        }
+    }
+}
+
+/// One entry of `connections`: a source and one or more destinations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConnEntry {
+    /// Position in the `connections` list.
+    pub index: usize,
+    /// The text as written.
+    pub text: String,
+    /// Source endpoint.
+    pub src: Endpoint,
+    /// Destination endpoints (fan-out).
+    pub dsts: Vec<Endpoint>,
+}
+
+/// A parsed diagram or subsystem file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Doc {
+    /// The file it came from.
+    pub file: FileId,
+    /// `sim` (required in a diagram, absent in a subsystem).
+    pub sim: Option<SimSpec>,
+    /// `params`, in file order.
+    pub params: Vec<(String, serde_yaml::Value)>,
+    /// Subsystem `inports`.
+    pub inports: Vec<PortDecl>,
+    /// Subsystem `outports`.
+    pub outports: Vec<PortDecl>,
+    /// `blocks`.
+    pub blocks: Vec<BlockEntry>,
+    /// `connections`.
+    pub connections: Vec<ConnEntry>,
+    /// `log`.
+    pub log: LogSpec,
+    /// `expect` (test cases only; kept raw for the test runner).
+    pub expect: Option<serde_yaml::Value>,
+}
