@@ -1,0 +1,59 @@
+//! `ferrolink check FILE...`: compile only; `--verbose` prints the schedule.
+
+use std::path::PathBuf;
+
+use ferrolink_graph::passes::rates::Rate;
+use ferrolink_graph::Plan;
+
+/// Checks every file; the exit code is the worst of them.
+pub fn check(files: &[PathBuf], set: &[String], verbose: bool) -> u8 {
+    let mut code = crate::OK;
+    for f in files {
+        match crate::compile(f, set) {
+            Ok(plan) => {
+                println!(
+                    "{}: ok ({} blocks, {} subsystems, {} continuous + {} discrete states, {} signals)",
+                    f.display(),
+                    plan.blocks.len(),
+                    plan.subsystems.len(),
+                    plan.n_xc,
+                    plan.n_xd,
+                    plan.n_signals
+                );
+                if verbose {
+                    print_schedule(&plan);
+                }
+            }
+            Err(c) => code = code.max(c),
+        }
+    }
+    code
+}
+
+fn print_schedule(plan: &Plan) {
+    println!(
+        "  sim: dt = {} s, stop = {} s ({} steps), solver {}",
+        plan.sim.dt, plan.sim.stop, plan.stop_steps, plan.sim.solver
+    );
+    println!("  schedule (outputs are evaluated in this order):");
+    println!("  {:>4}  {:<28} {:<20} {:<22} {:>4} {:>4}", "#", "block", "kind", "rate", "xc", "xd");
+    for (i, &b) in plan.schedule.iter().enumerate() {
+        let pb = &plan.blocks[b];
+        let rate = match pb.rate {
+            Rate::Continuous => "continuous".to_string(),
+            Rate::Discrete { period, offset: 0 } => format!("every {period} steps"),
+            Rate::Discrete { period, offset } => format!("every {period} steps +{offset}"),
+        };
+        println!("  {:>4}  {:<28} {:<20} {:<22} {:>4} {:>4}", i + 1, pb.path, pb.kind, rate, pb.xc.len(), pb.xd.len());
+    }
+    let unscheduled: Vec<&str> = plan
+        .blocks
+        .iter()
+        .enumerate()
+        .filter(|(b, _)| !plan.schedule.contains(b))
+        .map(|(_, pb)| pb.path.as_str())
+        .collect();
+    if !unscheduled.is_empty() {
+        println!("  blocks without outputs (no output evaluation): {}", unscheduled.join(", "));
+    }
+}
