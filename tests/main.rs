@@ -1,3 +1,6 @@
 //! The integration tests: one binary (ripgrep's layout), one module per concern.
 
+mod common;
 mod invalid_cases;
+mod runs;
+mod solvers;

@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! The ferrolink block contract, the registry of block kinds, and the block library.
 //!
 //! A block author needs only this crate: implement [`Block`], declare the ports, states,

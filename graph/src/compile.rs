@@ -51,7 +51,11 @@ pub fn compile_file(path: &Path, overrides: &[Override]) -> Result<Plan, Compile
 
 /// Reads and compiles `path` in `role`, also returning the parsed top-level document
 /// (a test case needs its `expect`).
-pub fn compile_file_as(path: &Path, overrides: &[Override], role: Role) -> Result<(Plan, Doc), CompileError> {
+pub fn compile_file_as(
+    path: &Path,
+    overrides: &[Override],
+    role: Role,
+) -> Result<(Plan, Doc), CompileError> {
     let mut sources = Sources::new();
     let display = path.display().to_string();
     let text = match std::fs::read_to_string(path) {
@@ -59,7 +63,8 @@ pub fn compile_file_as(path: &Path, overrides: &[Override], role: Role) -> Resul
         Err(e) => {
             return Err(CompileError {
                 sources,
-                diagnostics: Diagnostic::in_file(&display, format!("cannot read the diagram: {e}")).into(),
+                diagnostics: Diagnostic::in_file(&display, format!("cannot read the diagram: {e}"))
+                    .into(),
             })
         }
     };
@@ -69,14 +74,27 @@ pub fn compile_file_as(path: &Path, overrides: &[Override], role: Role) -> Resul
 }
 
 /// Compiles diagram text held in memory; subsystem paths resolve against `base_dir`.
-pub fn compile_str(text: &str, name: &str, base_dir: &Path, overrides: &[Override]) -> Result<Plan, CompileError> {
+pub fn compile_str(
+    text: &str,
+    name: &str,
+    base_dir: &Path,
+    overrides: &[Override],
+) -> Result<Plan, CompileError> {
     let mut sources = Sources::new();
     let file = sources.add(&base_dir.join(name), name.to_string(), text.to_string());
     compile_sources(sources, file, overrides, Role::Diagram).map(|(p, _)| p)
 }
 
-fn compile_sources(sources: Sources, file: FileId, overrides: &[Override], role: Role) -> Result<(Plan, Doc), CompileError> {
-    let fail = |sources, diagnostics: Diagnostics| CompileError { sources, diagnostics: diagnostics.sorted() };
+fn compile_sources(
+    sources: Sources,
+    file: FileId,
+    overrides: &[Override],
+    role: Role,
+) -> Result<(Plan, Doc), CompileError> {
+    let fail = |sources, diagnostics: Diagnostics| CompileError {
+        sources,
+        diagnostics: diagnostics.sorted(),
+    };
     let doc = match parse::parse(&sources, file, role) {
         Ok(d) => d,
         Err(e) => return Err(fail(sources, e)),

@@ -31,7 +31,11 @@ impl Diagnostic {
     /// An error at `pos` in `file`.
     pub fn at_pos(sources: &Sources, file: FileId, pos: Pos, message: impl Into<String>) -> Self {
         let f = sources.get(file);
-        let line_text = f.text.lines().nth(pos.line.saturating_sub(1)).map(str::to_string);
+        let line_text = f
+            .text
+            .lines()
+            .nth(pos.line.saturating_sub(1))
+            .map(str::to_string);
         let span = line_text.as_deref().map_or(1, |l| token_len(l, pos.col));
         Diagnostic {
             location: format!("{}:{}:{}", f.display, pos.line, pos.col),
@@ -46,7 +50,13 @@ impl Diagnostic {
 
     /// An error at the YAML node `path` of `file` (its key when `key` is set); when the
     /// path does not exist (a default value), at its nearest existing ancestor.
-    pub fn at(sources: &Sources, file: FileId, path: &[PathSeg], key: bool, message: impl Into<String>) -> Self {
+    pub fn at(
+        sources: &Sources,
+        file: FileId,
+        path: &[PathSeg],
+        key: bool,
+        message: impl Into<String>,
+    ) -> Self {
         let pos = locate_nearest(&sources.get(file).text, path, key);
         Self::at_pos(sources, file, pos, message)
     }
@@ -82,7 +92,12 @@ impl Diagnostic {
     pub fn shift(mut self, by: usize, span: usize) -> Self {
         self.pos.col += by;
         self.span = span.max(1);
-        let file_part = self.location.rsplitn(3, ':').nth(2).unwrap_or(&self.file).to_string();
+        let file_part = self
+            .location
+            .rsplitn(3, ':')
+            .nth(2)
+            .unwrap_or(&self.file)
+            .to_string();
         self.location = format!("{}:{}:{}", file_part, self.pos.line, self.pos.col);
         self
     }
@@ -137,7 +152,8 @@ pub struct Diagnostics(pub Vec<Diagnostic>);
 impl Diagnostics {
     /// Sorts by file, line, column (stable for equal positions).
     pub fn sorted(mut self) -> Self {
-        self.0.sort_by(|a, b| (a.file.as_str(), a.pos).cmp(&(b.file.as_str(), b.pos)));
+        self.0
+            .sort_by(|a, b| (a.file.as_str(), a.pos).cmp(&(b.file.as_str(), b.pos)));
         self
     }
 }
@@ -161,12 +177,17 @@ impl From<Diagnostic> for Diagnostics {
 }
 
 /// The closest candidate to `name`, if one is close enough to be a likely typo.
-pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+pub fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
     let limit = (name.chars().count() / 3).max(1);
     candidates
         .into_iter()
         .map(|c| (strsim::damerau_levenshtein(name, c), c))
-        .filter(|(d, c)| *d <= limit || (c.len() > 2 && (c.starts_with(name) || name.starts_with(*c))))
+        .filter(|(d, c)| {
+            *d <= limit || (c.len() > 2 && (c.starts_with(name) || name.starts_with(*c)))
+        })
         .min_by_key(|(d, _)| *d)
         .map(|(_, c)| c)
 }
@@ -193,11 +214,15 @@ fn token_len(line: &str, col: usize) -> usize {
         Some('{' | '[') => rest.chars().count(),
         Some(_) => {
             // A plain scalar ends at a flow separator, a comment, or `: ` after a key.
-            let end = [rest.find([',', '}', ']', '#']), rest.find(": "), rest.strip_suffix(':').map(str::len)]
-                .into_iter()
-                .flatten()
-                .min()
-                .unwrap_or(rest.len());
+            let end = [
+                rest.find([',', '}', ']', '#']),
+                rest.find(": "),
+                rest.strip_suffix(':').map(str::len),
+            ]
+            .into_iter()
+            .flatten()
+            .min()
+            .unwrap_or(rest.len());
             rest[..end].trim_end().chars().count()
         }
     };
@@ -211,7 +236,10 @@ mod tests {
     #[test]
     fn suggestions_catch_typos_only() {
         assert_eq!(did_you_mean("gian", ["gain", "sum", "sine"]), Some("gain"));
-        assert_eq!(did_you_mean("integrater", ["integrator", "gain"]), Some("integrator"));
+        assert_eq!(
+            did_you_mean("integrater", ["integrator", "gain"]),
+            Some("integrator")
+        );
         assert_eq!(did_you_mean("quadrotor", ["gain", "sum"]), None);
         assert_eq!(one_of(&["a", "b", "c"]), "`a`, `b` or `c`");
     }
@@ -219,11 +247,22 @@ mod tests {
     #[test]
     fn renders_like_a_compiler() {
         let mut s = Sources::new();
-        let f = s.add("d.yaml".as_ref(), "d.yaml".into(), "blocks:\n  - id: a\n    kind: gian\n".into());
-        let d = Diagnostic::at_pos(&s, f, Pos { line: 3, col: 11 }, "unknown kind `gian`").help("did you mean `gain`?");
+        let f = s.add(
+            "d.yaml".as_ref(),
+            "d.yaml".into(),
+            "blocks:\n  - id: a\n    kind: gian\n".into(),
+        );
+        let d = Diagnostic::at_pos(&s, f, Pos { line: 3, col: 11 }, "unknown kind `gian`")
+            .help("did you mean `gain`?");
         let text = d.to_string();
-        assert!(text.starts_with("d.yaml:3:11: error: unknown kind `gian`\n"), "{text}");
-        assert!(text.contains("3 |     kind: gian\n  |           ^^^^\n"), "{text}");
+        assert!(
+            text.starts_with("d.yaml:3:11: error: unknown kind `gian`\n"),
+            "{text}"
+        );
+        assert!(
+            text.contains("3 |     kind: gian\n  |           ^^^^\n"),
+            "{text}"
+        );
         assert!(text.contains("= help: did you mean `gain`?"), "{text}");
     }
 }

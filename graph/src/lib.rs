@@ -1,3 +1,6 @@
+#![warn(missing_docs)]
+// Errors here are located diagnostics on the cold path; boxing them would only add noise.
+#![allow(clippy::result_large_err)]
 //! ferrolink's compiler and simulator: diagram files in, a scheduled graph and a run out.
 //!
 //! ```text

@@ -26,9 +26,10 @@ const HERE: &str = "\u{0}ferrolink-locate";
 pub fn locate(text: &str, path: &[PathSeg], key: bool) -> Option<Pos> {
     let de = serde_yaml::Deserializer::from_str(text);
     match (Seek { path, key }).deserialize(de) {
-        Err(e) if e.to_string().contains(HERE) => {
-            e.location().map(|l| Pos { line: l.line(), col: l.column() })
-        }
+        Err(e) if e.to_string().contains(HERE) => e.location().map(|l| Pos {
+            line: l.line(),
+            col: l.column(),
+        }),
         _ => None,
     }
 }
@@ -65,7 +66,9 @@ impl<'de> Visitor<'de> for Seek<'_> {
         f.write_str("any YAML value")
     }
     fn visit_map<A: MapAccess<'de>>(self, mut m: A) -> Result<(), A::Error> {
-        let PathSeg::Key(want) = &self.path[0] else { return Ok(()) };
+        let PathSeg::Key(want) = &self.path[0] else {
+            return Ok(());
+        };
         let last = self.path.len() == 1;
         loop {
             let found = if last && self.key {
@@ -76,7 +79,12 @@ impl<'de> Visitor<'de> for Seek<'_> {
             };
             match found {
                 None => return Ok(()),
-                Some(true) => return m.next_value_seed(Seek { path: &self.path[1..], key: self.key }),
+                Some(true) => {
+                    return m.next_value_seed(Seek {
+                        path: &self.path[1..],
+                        key: self.key,
+                    })
+                }
                 Some(false) => {
                     m.next_value::<IgnoredAny>()?;
                 }
@@ -84,13 +92,19 @@ impl<'de> Visitor<'de> for Seek<'_> {
         }
     }
     fn visit_seq<A: SeqAccess<'de>>(self, mut s: A) -> Result<(), A::Error> {
-        let PathSeg::Index(want) = self.path[0] else { return Ok(()) };
+        let PathSeg::Index(want) = self.path[0] else {
+            return Ok(());
+        };
         for _ in 0..want {
             if s.next_element::<IgnoredAny>()?.is_none() {
                 return Ok(());
             }
         }
-        s.next_element_seed(Seek { path: &self.path[1..], key: self.key }).map(|_| ())
+        s.next_element_seed(Seek {
+            path: &self.path[1..],
+            key: self.key,
+        })
+        .map(|_| ())
     }
     fn visit_bool<E>(self, _: bool) -> Result<(), E> {
         Ok(())
@@ -198,18 +212,46 @@ mod tests {
     #[test]
     fn finds_values_keys_and_elements() {
         let at = |p: &[PathSeg], key| locate(SRC, p, key).map(|p| (p.line, p.col));
-        assert_eq!(at(&[k("blocks"), PathSeg::Index(1), k("params"), k("signs")], false), Some((8, 14)));
-        assert_eq!(at(&[k("blocks"), PathSeg::Index(1), k("params"), k("signs")], true), Some((8, 7)));
-        assert_eq!(at(&[k("blocks"), PathSeg::Index(0), k("params"), k("width")], false), Some((5, 28)));
-        assert_eq!(at(&[k("blocks"), PathSeg::Index(0), k("kind")], false), Some((4, 11)));
-        assert_eq!(at(&[k("connections"), PathSeg::Index(1)], false), Some((11, 5)));
+        assert_eq!(
+            at(
+                &[k("blocks"), PathSeg::Index(1), k("params"), k("signs")],
+                false
+            ),
+            Some((8, 14))
+        );
+        assert_eq!(
+            at(
+                &[k("blocks"), PathSeg::Index(1), k("params"), k("signs")],
+                true
+            ),
+            Some((8, 7))
+        );
+        assert_eq!(
+            at(
+                &[k("blocks"), PathSeg::Index(0), k("params"), k("width")],
+                false
+            ),
+            Some((5, 28))
+        );
+        assert_eq!(
+            at(&[k("blocks"), PathSeg::Index(0), k("kind")], false),
+            Some((4, 11))
+        );
+        assert_eq!(
+            at(&[k("connections"), PathSeg::Index(1)], false),
+            Some((11, 5))
+        );
         assert_eq!(at(&[k("connections"), PathSeg::Index(5)], false), None);
         assert_eq!(at(&[k("nope")], false), None);
     }
 
     #[test]
     fn nearest_falls_back_to_the_parent() {
-        let p = locate_nearest(SRC, &[k("blocks"), PathSeg::Index(0), k("params"), k("tau")], false);
+        let p = locate_nearest(
+            SRC,
+            &[k("blocks"), PathSeg::Index(0), k("params"), k("tau")],
+            false,
+        );
         assert_eq!((p.line, p.col), (5, 13));
     }
 }

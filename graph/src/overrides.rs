@@ -40,11 +40,15 @@ impl Override {
     /// Parses `NAME=VALUE`.
     pub fn parse(arg: &str) -> Result<Override, Diagnostic> {
         let Some((lhs, rhs)) = arg.split_once('=') else {
-            return Err(Diagnostic::on_command_line(arg, "expected NAME=VALUE, e.g. `--set quad.mass=2.5`"));
+            return Err(Diagnostic::on_command_line(
+                arg,
+                "expected NAME=VALUE, e.g. `--set quad.mass=2.5`",
+            ));
         };
         let lhs = lhs.trim();
-        let value: Value = serde_yaml::from_str(rhs)
-            .map_err(|e| Diagnostic::on_command_line(arg, format!("the value is not valid YAML: {e}")))?;
+        let value: Value = serde_yaml::from_str(rhs).map_err(|e| {
+            Diagnostic::on_command_line(arg, format!("the value is not valid YAML: {e}"))
+        })?;
         let parts: Vec<&str> = lhs.split('.').collect();
         if parts.iter().any(|p| !is_ident(p)) {
             return Err(Diagnostic::on_command_line(
@@ -55,10 +59,17 @@ impl Override {
         let target = match parts.as_slice() {
             [p] => Target::Param(p.to_string()),
             ["sim", f] => Target::Sim(f.to_string()),
-            [path @ .., param] => Target::Block { path: path.join("."), param: param.to_string() },
+            [path @ .., param] => Target::Block {
+                path: path.join("."),
+                param: param.to_string(),
+            },
             [] => unreachable!("split yields at least one part"),
         };
-        Ok(Override { arg: arg.to_string(), target, value })
+        Ok(Override {
+            arg: arg.to_string(),
+            target,
+            value,
+        })
     }
 }
 
@@ -74,7 +85,13 @@ mod tests {
         let o = Override::parse("sim.stop=10").unwrap();
         assert_eq!(o.target, Target::Sim("stop".into()));
         let o = Override::parse("roll.smc.c=[1, 2]").unwrap();
-        assert_eq!(o.target, Target::Block { path: "roll.smc".into(), param: "c".into() });
+        assert_eq!(
+            o.target,
+            Target::Block {
+                path: "roll.smc".into(),
+                param: "c".into()
+            }
+        );
         assert!(o.value.is_sequence());
         assert!(Override::parse("nothing").is_err());
         assert!(Override::parse("a..b=1").is_err());

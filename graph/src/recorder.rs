@@ -50,7 +50,10 @@ pub struct MemoryRecorder {
 impl MemoryRecorder {
     /// Records every `every`-th step (≥ 1).
     pub fn new(every: u64) -> Self {
-        MemoryRecorder { every: every.max(1), ..Default::default() }
+        MemoryRecorder {
+            every: every.max(1),
+            ..Default::default()
+        }
     }
 
     /// The signal buffer at the `i`-th recorded step.
@@ -61,7 +64,11 @@ impl MemoryRecorder {
     /// The time series of output `port` of block `block` (element `elem`), with times.
     pub fn series(&self, plan: &Plan, block: usize, port: usize, elem: usize) -> Vec<(f64, f64)> {
         let idx = plan.output_range(block, port).start + elem;
-        self.steps.iter().enumerate().map(|(i, &k)| (k as f64 * plan.sim.dt, self.row(i)[idx])).collect()
+        self.steps
+            .iter()
+            .enumerate()
+            .map(|(i, &k)| (k as f64 * plan.sim.dt, self.row(i)[idx]))
+            .collect()
     }
 
     /// The series of a signal named `block.port` or `block.port[i]`.

@@ -32,7 +32,11 @@ impl Sources {
 
     /// Adds a file and returns its id.
     pub fn add(&mut self, path: &Path, display: String, text: String) -> FileId {
-        self.files.push(SourceFile { path: path.to_path_buf(), display, text });
+        self.files.push(SourceFile {
+            path: path.to_path_buf(),
+            display,
+            text,
+        });
         FileId(self.files.len() - 1)
     }
 

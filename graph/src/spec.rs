@@ -83,7 +83,10 @@ pub struct LogSpec {
 
 impl Default for LogSpec {
     fn default() -> Self {
-        LogSpec { every: 1, signals: SignalSelection::All }
+        LogSpec {
+            every: 1,
+            signals: SignalSelection::All,
+        }
     }
 }
 

@@ -13,8 +13,8 @@ use ferrolink_blocks::{Block, BuildContext, KindInfo, SampleTime};
 use crate::diag::{one_of, Diagnostic, Diagnostics};
 use crate::overrides::{Override, Target};
 use crate::passes::parse::{self, serde_error, Role};
-use crate::spec::{BlockLog, Doc, Endpoint, LogSpec, PortDecl, SimSpec};
 use crate::source::{FileId, Sources};
+use crate::spec::{BlockLog, Doc, Endpoint, LogSpec, PortDecl, SimSpec};
 
 /// A block, built, with where it came from.
 pub struct Inst {
@@ -100,10 +100,16 @@ struct Walker<'o> {
     blocks: Vec<Inst>,
     subs: Vec<SubInst>,
     wires: Vec<RawWire>,
+    /// Top-level parameters set by `--set`, with the argument that set them.
+    set_params: Vec<(String, String)>,
 }
 
 /// Runs the pass on the parsed diagram `doc`. Subsystem files are read into `sources`.
-pub fn instantiate(sources: Sources, doc: Doc, overrides: &[Override]) -> (Sources, Result<Instantiated, Diagnostics>) {
+pub fn instantiate(
+    sources: Sources,
+    doc: Doc,
+    overrides: &[Override],
+) -> (Sources, Result<Instantiated, Diagnostics>) {
     let mut w = Walker {
         sources,
         overrides,
@@ -113,18 +119,46 @@ pub fn instantiate(sources: Sources, doc: Doc, overrides: &[Override]) -> (Sourc
         blocks: Vec::new(),
         subs: Vec::new(),
         wires: Vec::new(),
+        set_params: Vec::new(),
     };
-    let sim = w.apply_sim_overrides(doc.sim.clone().expect("the parse pass requires `sim` in a diagram"));
+    let sim = w.apply_sim_overrides(
+        doc.sim
+            .clone()
+            .expect("the parse pass requires `sim` in a diagram"),
+    );
     w.dt = sim.dt;
     let params = w.top_params(&doc);
-    let vars: Vec<Var> = params.iter().map(|(n, v)| Var { name: n.clone(), value: v.clone() }).collect();
+    let vars: Vec<Var> = params
+        .iter()
+        .map(|(n, v)| Var {
+            name: n.clone(),
+            value: v.clone(),
+        })
+        .collect();
     let root = w.sources.get(doc.file).path.clone();
     let mut stack = vec![canonical(&root)];
     w.expand(&doc, "", &vars, &mut stack);
     w.report_unused_overrides();
-    let Walker { sources, errors, blocks, subs, wires, .. } = w;
+    let Walker {
+        sources,
+        errors,
+        blocks,
+        subs,
+        wires,
+        ..
+    } = w;
     if errors.is_empty() {
-        (sources, Ok(Instantiated { sim, log: doc.log, blocks, subs, wires, params }))
+        (
+            sources,
+            Ok(Instantiated {
+                sim,
+                log: doc.log,
+                blocks,
+                subs,
+                wires,
+                params,
+            }),
+        )
     } else {
         (sources, Err(Diagnostics(errors)))
     }
@@ -152,13 +186,22 @@ impl Walker<'_> {
             Ok(s) if s.dt.is_finite() && s.dt > 0.0 && s.stop.is_finite() && s.stop >= 0.0 => s,
             Ok(_) => {
                 let arg = &touched[0].arg;
-                self.errors.push(Diagnostic::on_command_line(arg, "`sim.dt` must be > 0 and `sim.stop` >= 0"));
+                self.errors.push(Diagnostic::on_command_line(
+                    arg,
+                    "`sim.dt` must be > 0 and `sim.stop` >= 0",
+                ));
                 sim
             }
             Err(e) => {
                 let field = e.path().to_string();
-                let arg = touched.iter().find(|o| matches!(&o.target, Target::Sim(f) if *f == field)).unwrap_or(&touched[0]);
-                self.errors.push(Diagnostic::on_command_line(&arg.arg, format!("sim: {}", e.into_inner())));
+                let arg = touched
+                    .iter()
+                    .find(|o| matches!(&o.target, Target::Sim(f) if *f == field))
+                    .unwrap_or(&touched[0]);
+                self.errors.push(Diagnostic::on_command_line(
+                    &arg.arg,
+                    format!("sim: {}", e.into_inner()),
+                ));
                 sim
             }
         }
@@ -170,11 +213,17 @@ impl Walker<'_> {
             if let Target::Param(name) = &o.target {
                 self.used[i] = true;
                 match params.iter_mut().find(|(n, _)| n == name) {
-                    Some((_, v)) => *v = o.value.clone(),
+                    Some((_, v)) => {
+                        *v = o.value.clone();
+                        self.set_params.push((name.clone(), o.arg.clone()));
+                    }
                     None => {
                         let names: Vec<&str> = params.iter().map(|(n, _)| n.as_str()).collect();
-                        let mut d = Diagnostic::on_command_line(&o.arg, format!("the diagram has no parameter `{name}`"))
-                            .suggest(name, names.iter().copied());
+                        let mut d = Diagnostic::on_command_line(
+                            &o.arg,
+                            format!("the diagram has no parameter `{name}`"),
+                        )
+                        .suggest(name, names.iter().copied());
                         d = if names.is_empty() {
                             d.note("the diagram declares no `params`; to set a block parameter write `block.param=value`")
                         } else {
@@ -188,7 +237,13 @@ impl Walker<'_> {
         // A parameter may refer to earlier ones.
         let mut resolved: Vec<(String, Value)> = Vec::new();
         for (name, v) in params {
-            let vars: Vec<Var> = resolved.iter().map(|(n, v)| Var { name: n.clone(), value: v.clone() }).collect();
+            let vars: Vec<Var> = resolved
+                .iter()
+                .map(|(n, v)| Var {
+                    name: n.clone(),
+                    value: v.clone(),
+                })
+                .collect();
             let v = self.substitute(&v, &vars, doc.file, &mut vec![key("params"), key(&name)]);
             resolved.push((name, v));
         }
@@ -196,7 +251,13 @@ impl Walker<'_> {
     }
 
     /// Replaces every `$name` string in `v` by the variable's value.
-    fn substitute(&mut self, v: &Value, vars: &[Var], file: FileId, path: &mut Vec<PathSeg>) -> Value {
+    fn substitute(
+        &mut self,
+        v: &Value,
+        vars: &[Var],
+        file: FileId,
+        path: &mut Vec<PathSeg>,
+    ) -> Value {
         match v {
             Value::String(s) if s.starts_with('$') => {
                 let name = &s[1..];
@@ -204,9 +265,15 @@ impl Walker<'_> {
                     Some(x) => x.value.clone(),
                     None => {
                         let names: Vec<&str> = vars.iter().map(|x| x.name.as_str()).collect();
-                        let d = Diagnostic::at(&self.sources, file, path, false, format!("unknown parameter `${name}`"))
-                            .suggest(name, names.iter().copied())
-                            .note(format!("parameters in scope here: {}", one_of(&names)));
+                        let d = Diagnostic::at(
+                            &self.sources,
+                            file,
+                            path,
+                            false,
+                            format!("unknown parameter `${name}`"),
+                        )
+                        .suggest(name, names.iter().copied())
+                        .note(format!("parameters in scope here: {}", one_of(&names)));
                         self.errors.push(d);
                         v.clone()
                     }
@@ -272,20 +339,33 @@ impl Walker<'_> {
                 let names = kind_names();
                 let mut kp = bpath.clone();
                 kp.push(key("kind"));
-                let d = Diagnostic::at(&self.sources, doc.file, &kp, false, format!("unknown block kind `{}`", entry.kind))
-                    .suggest(&entry.kind, names.iter().copied())
-                    .note(format!("valid kinds: {}", names.join(", ")))
-                    .help("`ferrolink blocks` lists every kind with its ports and parameters");
+                let d = Diagnostic::at(
+                    &self.sources,
+                    doc.file,
+                    &kp,
+                    false,
+                    format!("unknown block kind `{}`", entry.kind),
+                )
+                .suggest(&entry.kind, names.iter().copied())
+                .note(format!("valid kinds: {}", names.join(", ")))
+                .help("`ferrolink blocks` lists every kind with its ports and parameters");
                 self.errors.push(d);
                 continue;
             };
-            let cx = BuildContext { dt: self.dt, sample_time: entry.sample_time, path: path.clone() };
+            let cx = BuildContext {
+                dt: self.dt,
+                sample_time: entry.sample_time,
+                path: path.clone(),
+            };
             match (kind.build)(&params, &cx) {
                 Ok(block) => {
-                    if let Some(msg) = sample_time_conflict(block.as_ref(), entry.sample_time, &entry.kind) {
+                    if let Some(msg) =
+                        sample_time_conflict(block.as_ref(), entry.sample_time, &entry.kind)
+                    {
                         let mut sp = bpath.clone();
                         sp.push(key("sample_time"));
-                        self.errors.push(Diagnostic::at(&self.sources, doc.file, &sp, false, msg));
+                        self.errors
+                            .push(Diagnostic::at(&self.sources, doc.file, &sp, false, msg));
                     }
                     self.blocks.push(Inst {
                         path,
@@ -300,30 +380,52 @@ impl Walker<'_> {
                 Err(e) => {
                     let what = format!("parameter of `{}` (kind `{}`)", path, entry.kind);
                     let field = format_path(&e.field);
-                    let d = match overridden.iter().find(|(p, _)| e.field.first() == Some(&key(p))) {
-                        Some((_, arg)) => Diagnostic::on_command_line(arg, format!("{what} `{field}`: {}", e.message)),
+                    let d = match overridden
+                        .iter()
+                        .find(|(p, _)| e.field.first() == Some(&key(p)))
+                    {
+                        Some((_, arg)) => Diagnostic::on_command_line(
+                            arg,
+                            format!("{what} `{field}`: {}", e.message),
+                        ),
                         None => {
                             let mut fp = ppath.clone();
                             fp.extend(e.field.iter().cloned());
-                            let mut d = serde_error(&self.sources, doc.file, &fp, &e.message, &what);
+                            let mut d =
+                                serde_error(&self.sources, doc.file, &fp, &e.message, &what);
                             if !e.message.starts_with("unknown field") && !e.field.is_empty() {
                                 d.message = format!("{what} `{field}`: {}", e.message);
                             }
                             if let Some(PathSeg::Key(k)) = e.field.first() {
                                 if let Some(Value::String(s)) = entry.params.get(k.as_str()) {
-                                    if s.starts_with('$') {
-                                        d = d.note(format!("`{s}` is {}", yaml_inline(&params[k.as_str()])));
+                                    if let Some(name) = s.strip_prefix('$') {
+                                        let value = yaml_inline(&params[k.as_str()]);
+                                        let by = self
+                                            .set_params
+                                            .iter()
+                                            .find(|(n, _)| n == name && doc.file.0 == 0);
+                                        d = d.note(match by {
+                                            Some((_, arg)) => {
+                                                format!("`{s}` is {value}, set by `--set {arg}`")
+                                            }
+                                            None => format!("`{s}` is {value}"),
+                                        });
                                     }
                                 }
                             }
                             d
                         }
                     };
-                    let names: Vec<String> = (kind.params)().iter().map(|p| p.name.to_string()).collect();
+                    let names: Vec<String> =
+                        (kind.params)().iter().map(|p| p.name.to_string()).collect();
                     let d = if e.message.starts_with("unknown field") {
                         d.help(format!("`ferrolink blocks {}` documents them", entry.kind))
                     } else if e.field.is_empty() {
-                        d.note(format!("parameters of `{}`: {}", entry.kind, one_of(&names)))
+                        d.note(format!(
+                            "parameters of `{}`: {}",
+                            entry.kind,
+                            one_of(&names)
+                        ))
                     } else {
                         d
                     };
@@ -359,9 +461,19 @@ impl Walker<'_> {
         let full = including.parent().unwrap_or(Path::new(".")).join(&rel);
         let canon = canonical(&full);
         if let Some(pos) = stack.iter().position(|p| *p == canon) {
-            let chain: Vec<String> = stack[pos..].iter().chain(std::iter::once(&canon)).map(|p| p.display().to_string()).collect();
-            let d = Diagnostic::at(&self.sources, doc.file, &fpath, false, format!("recursive subsystem: `{rel}` includes itself"))
-                .note(format!("inclusion chain: {}", chain.join(" -> ")));
+            let chain: Vec<String> = stack[pos..]
+                .iter()
+                .chain(std::iter::once(&canon))
+                .map(|p| p.display().to_string())
+                .collect();
+            let d = Diagnostic::at(
+                &self.sources,
+                doc.file,
+                &fpath,
+                false,
+                format!("recursive subsystem: `{rel}` includes itself"),
+            )
+            .note(format!("inclusion chain: {}", chain.join(" -> ")));
             self.errors.push(d);
             return;
         }
@@ -373,9 +485,15 @@ impl Walker<'_> {
                     self.sources.add(&canon, display, text)
                 }
                 Err(e) => {
-                    let d = Diagnostic::at(&self.sources, doc.file, &fpath, false, format!("cannot read subsystem file `{rel}`: {e}"))
-                        .note(format!("looked for {}", full.display()))
-                        .help("paths are relative to the file that includes the subsystem");
+                    let d = Diagnostic::at(
+                        &self.sources,
+                        doc.file,
+                        &fpath,
+                        false,
+                        format!("cannot read subsystem file `{rel}`: {e}"),
+                    )
+                    .note(format!("looked for {}", full.display()))
+                    .help("paths are relative to the file that includes the subsystem");
                     self.errors.push(d);
                     return;
                 }
@@ -399,22 +517,43 @@ impl Walker<'_> {
                     let d = match overridden.iter().find(|(p, _)| p == name) {
                         Some((_, arg)) => Diagnostic::on_command_line(arg, msg),
                         None => {
-                            let mut p = vec![key("blocks"), PathSeg::Index(entry.index), key("params"), key(name)];
-                            Diagnostic::at(&self.sources, doc.file, &p.split_off(0), true, msg)
+                            let p = [
+                                key("blocks"),
+                                PathSeg::Index(entry.index),
+                                key("params"),
+                                key(name),
+                            ];
+                            Diagnostic::at(&self.sources, doc.file, &p, true, msg)
                         }
                     };
-                    self.errors.push(d.suggest(name, declared.iter().copied()).note(format!("declared parameters: {}", one_of(&declared))));
+                    self.errors.push(
+                        d.suggest(name, declared.iter().copied())
+                            .note(format!("declared parameters: {}", one_of(&declared))),
+                    );
                 }
             }
         }
         for (name, default) in &sub.params {
-            let value = params.get(name.as_str()).cloned().unwrap_or_else(|| default.clone());
+            let value = params
+                .get(name.as_str())
+                .cloned()
+                .unwrap_or_else(|| default.clone());
             if value.is_null() {
-                let d = Diagnostic::at(&self.sources, doc.file, &[key("blocks"), PathSeg::Index(entry.index)], false,
-                    format!("subsystem `{path}` needs parameter `{name}` (it has no default in {rel})"));
+                let d = Diagnostic::at(
+                    &self.sources,
+                    doc.file,
+                    &[key("blocks"), PathSeg::Index(entry.index)],
+                    false,
+                    format!(
+                        "subsystem `{path}` needs parameter `{name}` (it has no default in {rel})"
+                    ),
+                );
                 self.errors.push(d);
             }
-            vars.push(Var { name: name.clone(), value });
+            vars.push(Var {
+                name: name.clone(),
+                value,
+            });
         }
         self.subs.push(SubInst {
             path: path.to_string(),
@@ -430,14 +569,22 @@ impl Walker<'_> {
     }
 
     fn report_unused_overrides(&mut self) {
-        let paths: Vec<String> = self.blocks.iter().map(|b| b.path.clone()).chain(self.subs.iter().map(|s| s.path.clone())).collect();
+        let paths: Vec<String> = self
+            .blocks
+            .iter()
+            .map(|b| b.path.clone())
+            .chain(self.subs.iter().map(|s| s.path.clone()))
+            .collect();
         for (i, o) in self.overrides.iter().enumerate() {
             if self.used[i] {
                 continue;
             }
             if let Target::Block { path, .. } = &o.target {
-                let d = Diagnostic::on_command_line(&o.arg, format!("the diagram has no block `{path}`"))
-                    .suggest(path, paths.iter().map(String::as_str));
+                let d = Diagnostic::on_command_line(
+                    &o.arg,
+                    format!("the diagram has no block `{path}`"),
+                )
+                .suggest(path, paths.iter().map(String::as_str));
                 self.errors.push(d);
             }
         }
@@ -446,14 +593,22 @@ impl Walker<'_> {
 
 /// A generic check of the sample time a diagram gave against what the block declared:
 /// the block must have honoured it, and state must match the kind of time.
-fn sample_time_conflict(block: &dyn Block, asked: Option<SampleTime>, kind: &str) -> Option<String> {
+fn sample_time_conflict(
+    block: &dyn Block,
+    asked: Option<SampleTime>,
+    kind: &str,
+) -> Option<String> {
     let spec = block.spec();
     let st = spec.sample();
     if spec.n_continuous() > 0 && st.is_discrete() {
-        return Some(format!("`{kind}` has continuous state and cannot run at a discrete sample time"));
+        return Some(format!(
+            "`{kind}` has continuous state and cannot run at a discrete sample time"
+        ));
     }
     match asked {
-        Some(a) if a != st => Some(format!("`{kind}` does not take a `sample_time` (it is {st})")),
+        Some(a) if a != st => Some(format!(
+            "`{kind}` does not take a `sample_time` (it is {st})"
+        )),
         _ => None,
     }
 }
@@ -464,5 +619,7 @@ fn display_path(including: &str, rel: &str) -> String {
 }
 
 fn yaml_inline(v: &Value) -> String {
-    serde_yaml::to_string(v).map(|s| s.trim_end().replace('\n', " ")).unwrap_or_default()
+    serde_yaml::to_string(v)
+        .map(|s| s.trim_end().replace('\n', " "))
+        .unwrap_or_default()
 }

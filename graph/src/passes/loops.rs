@@ -48,7 +48,14 @@ pub fn check_loops(sources: &Sources, w: &Wired) -> Result<PortGraph, Diagnostic
                 seen.push((d.block, d.port));
                 for o in 0..spec.outputs().len() {
                     if spec.has_feedthrough(i, o) {
-                        g.add_edge(node[&(d.block, d.port)], node[&(b, o)], Through { input: i, origin: d.origin });
+                        g.add_edge(
+                            node[&(d.block, d.port)],
+                            node[&(b, o)],
+                            Through {
+                                input: i,
+                                origin: d.origin,
+                            },
+                        );
                     }
                 }
             }
@@ -77,7 +84,10 @@ fn find_cycle(g: &PortGraph, scc: &[NodeIndex]) -> Vec<petgraph::graph::EdgeInde
     let mut prev: HashMap<NodeIndex, petgraph::graph::EdgeIndex> = HashMap::new();
     let mut queue = VecDeque::from([start]);
     while let Some(n) = queue.pop_front() {
-        let mut edges: Vec<_> = g.edges(n).filter(|e| inside.contains(&e.target())).collect();
+        let mut edges: Vec<_> = g
+            .edges(n)
+            .filter(|e| inside.contains(&e.target()))
+            .collect();
         edges.sort_by_key(|e| g[e.target()]);
         for e in edges {
             let t = e.target();
@@ -103,8 +113,20 @@ fn find_cycle(g: &PortGraph, scc: &[NodeIndex]) -> Vec<petgraph::graph::EdgeInde
 
 fn loop_error(sources: &Sources, w: &Wired, g: &PortGraph, scc: &[NodeIndex]) -> Diagnostic {
     let cycle = find_cycle(g, scc);
-    let out_name = |(b, o): (usize, usize)| format!("{}.{}", w.blocks[b].path, w.blocks[b].block.spec().outputs()[o].name);
-    let in_name = |b: usize, i: usize| format!("{}.{}", w.blocks[b].path, w.blocks[b].block.spec().inputs()[i].name);
+    let out_name = |(b, o): (usize, usize)| {
+        format!(
+            "{}.{}",
+            w.blocks[b].path,
+            w.blocks[b].block.spec().outputs()[o].name
+        )
+    };
+    let in_name = |b: usize, i: usize| {
+        format!(
+            "{}.{}",
+            w.blocks[b].path,
+            w.blocks[b].block.spec().inputs()[i].name
+        )
+    };
     let mut chain = Vec::new();
     let mut notes = Vec::new();
     for &e in &cycle {
@@ -113,7 +135,9 @@ fn loop_error(sources: &Sources, w: &Wired, g: &PortGraph, scc: &[NodeIndex]) ->
         let (tb, to) = g[t];
         chain.push(out_name(g[s]));
         chain.push(in_name(tb, th.input));
-        let line = conn_diag(sources, th.origin.file, th.origin.conn, 0, 1, "").pos.line;
+        let line = conn_diag(sources, th.origin.file, th.origin.conn, 0, 1, "")
+            .pos
+            .line;
         notes.push(format!(
             "{} -> {} (wire on line {} of {}); `{}` passes `{}` through to `{}` at the same instant",
             out_name(g[s]),
@@ -128,8 +152,17 @@ fn loop_error(sources: &Sources, w: &Wired, g: &PortGraph, scc: &[NodeIndex]) ->
     chain.push(chain.first().cloned().unwrap_or_default());
     let first = g[cycle[0]].origin;
     let text_len = 1;
-    let mut d = conn_diag(sources, first.file, first.conn, 0, text_len, format!("algebraic loop: {}", chain.join(" -> ")));
-    d.span = d.line_text.as_deref().map_or(1, |l| l.trim_end().len().saturating_sub(d.pos.col - 1).max(1));
+    let mut d = conn_diag(
+        sources,
+        first.file,
+        first.conn,
+        0,
+        text_len,
+        format!("algebraic loop: {}", chain.join(" -> ")),
+    );
+    d.span = d.line_text.as_deref().map_or(1, |l| {
+        l.trim_end().len().saturating_sub(d.pos.col - 1).max(1)
+    });
     for n in notes {
         d = d.note(n);
     }

@@ -15,15 +15,26 @@ use crate::passes::loops::PortGraph;
 
 /// The schedule: block indices in evaluation order.
 pub fn order(g: &PortGraph) -> Vec<usize> {
-    let mut indeg: Vec<usize> = g.node_indices().map(|n| g.edges_directed(n, Direction::Incoming).count()).collect();
-    let mut ready: BTreeSet<((usize, usize), petgraph::graph::NodeIndex)> =
-        g.node_indices().filter(|n| indeg[n.index()] == 0).map(|n| (g[n], n)).collect();
+    let mut indeg: Vec<usize> = g
+        .node_indices()
+        .map(|n| g.edges_directed(n, Direction::Incoming).count())
+        .collect();
+    let mut ready: BTreeSet<((usize, usize), petgraph::graph::NodeIndex)> = g
+        .node_indices()
+        .filter(|n| indeg[n.index()] == 0)
+        .map(|n| (g[n], n))
+        .collect();
     let mut schedule: Vec<usize> = Vec::new();
     while let Some(&first) = ready.iter().next() {
         // Prefer another output of the block just scheduled, so it is evaluated once.
         let pick = schedule
             .last()
-            .and_then(|&b| ready.range(((b, 0), petgraph::graph::NodeIndex::new(0))..).next().copied())
+            .and_then(|&b| {
+                ready
+                    .range(((b, 0), petgraph::graph::NodeIndex::new(0))..)
+                    .next()
+                    .copied()
+            })
             .filter(|((b, _), _)| Some(b) == schedule.last())
             .unwrap_or(first);
         ready.remove(&pick);

@@ -9,10 +9,11 @@ use ferrolink_blocks::params::PathSeg;
 use ferrolink_blocks::SampleTime;
 
 use crate::diag::{did_you_mean, one_of, Diagnostic, Diagnostics};
-use crate::spec::{
-    BlockEntry, BlockLog, ConnEntry, Doc, Endpoint, LogSpec, PortDecl, Selection, SignalSelection, SimSpec,
-};
 use crate::source::{FileId, Sources};
+use crate::spec::{
+    BlockEntry, BlockLog, ConnEntry, Doc, Endpoint, LogSpec, PortDecl, Selection, SignalSelection,
+    SimSpec,
+};
 
 /// What a file is for; decides which top-level keys it may have.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -25,10 +26,34 @@ pub enum Role {
     TestCase,
 }
 
-const DIAGRAM_KEYS: &[&str] = &["version", "description", "sim", "params", "blocks", "connections", "log"];
-const SUBSYSTEM_KEYS: &[&str] =
-    &["version", "description", "params", "inports", "outports", "blocks", "connections"];
-const TEST_KEYS: &[&str] = &["version", "description", "sim", "params", "blocks", "connections", "log", "expect"];
+const DIAGRAM_KEYS: &[&str] = &[
+    "version",
+    "description",
+    "sim",
+    "params",
+    "blocks",
+    "connections",
+    "log",
+];
+const SUBSYSTEM_KEYS: &[&str] = &[
+    "version",
+    "description",
+    "params",
+    "inports",
+    "outports",
+    "blocks",
+    "connections",
+];
+const TEST_KEYS: &[&str] = &[
+    "version",
+    "description",
+    "sim",
+    "params",
+    "blocks",
+    "connections",
+    "log",
+    "expect",
+];
 const BLOCK_KEYS: &[&str] = &["id", "kind", "params", "sample_time", "file", "log"];
 const LOG_KEYS: &[&str] = &["every", "signals"];
 
@@ -59,16 +84,27 @@ impl Ctx<'_> {
             if !allowed.contains(&name.as_str()) {
                 let mut p = path.to_vec();
                 p.push(key(&name));
-                let d = Diagnostic::at(self.sources, self.file, &p, true, format!("unknown key `{name}` in {what}"))
-                    .suggest(&name, allowed.iter().copied())
-                    .note(format!("valid keys: {}", one_of(allowed)));
+                let d = Diagnostic::at(
+                    self.sources,
+                    self.file,
+                    &p,
+                    true,
+                    format!("unknown key `{name}` in {what}"),
+                )
+                .suggest(&name, allowed.iter().copied())
+                .note(format!("valid keys: {}", one_of(allowed)));
                 self.errors.push(d);
             }
         }
     }
 
     /// Deserializes `value` (found at `path`) into `T`, reporting a located error.
-    fn typed<T: serde::de::DeserializeOwned>(&mut self, value: &Value, path: &[PathSeg], what: &str) -> Option<T> {
+    fn typed<T: serde::de::DeserializeOwned>(
+        &mut self,
+        value: &Value,
+        path: &[PathSeg],
+        what: &str,
+    ) -> Option<T> {
         match serde_path_to_error::deserialize::<_, T>(value.clone()) {
             Ok(v) => Some(v),
             Err(e) => {
@@ -89,13 +125,32 @@ impl Ctx<'_> {
 
 /// Turns a serde message into a located diagnostic, with a did-you-mean for unknown
 /// fields (serde lists the expected names in backticks).
-pub fn serde_error(sources: &Sources, file: FileId, path: &[PathSeg], msg: &str, what: &str) -> Diagnostic {
+pub fn serde_error(
+    sources: &Sources,
+    file: FileId,
+    path: &[PathSeg],
+    msg: &str,
+    what: &str,
+) -> Diagnostic {
     if let Some(rest) = msg.strip_prefix("unknown field `") {
         let name = rest.split('`').next().unwrap_or("");
-        let expected: Vec<&str> = rest.split("expected").nth(1).unwrap_or("").split('`').skip(1).step_by(2).collect();
-        return Diagnostic::at(sources, file, path, true, format!("unknown key `{name}` in {what}"))
-            .suggest(name, expected.iter().copied())
-            .note(format!("valid keys: {}", one_of(&expected)));
+        let expected: Vec<&str> = rest
+            .split("expected")
+            .nth(1)
+            .unwrap_or("")
+            .split('`')
+            .skip(1)
+            .step_by(2)
+            .collect();
+        return Diagnostic::at(
+            sources,
+            file,
+            path,
+            true,
+            format!("unknown key `{name}` in {what}"),
+        )
+        .suggest(name, expected.iter().copied())
+        .note(format!("valid keys: {}", one_of(&expected)));
     }
     Diagnostic::at(sources, file, path, false, format!("{what}: {msg}"))
 }
@@ -106,20 +161,37 @@ pub fn parse(sources: &Sources, file: FileId, role: Role) -> Result<Doc, Diagnos
     let root: Value = match serde_yaml::from_str(text) {
         Ok(v) => v,
         Err(e) => {
-            let pos = e.location().map_or(crate::locate::Pos { line: 1, col: 1 }, |l| crate::locate::Pos {
-                line: l.line(),
-                col: l.column(),
-            });
+            let pos = e
+                .location()
+                .map_or(crate::locate::Pos { line: 1, col: 1 }, |l| {
+                    crate::locate::Pos {
+                        line: l.line(),
+                        col: l.column(),
+                    }
+                });
             let msg = e.to_string();
             let msg = msg.split(" at line ").next().unwrap_or(&msg).to_string();
-            return Err(Diagnostic::at_pos(sources, file, pos, format!("YAML syntax error: {msg}"))
-                .note("YAML merge keys (`<<:`) are not supported; aliases (`*name`) are")
-                .into());
+            return Err(Diagnostic::at_pos(
+                sources,
+                file,
+                pos,
+                format!("YAML syntax error: {msg}"),
+            )
+            .note("YAML merge keys (`<<:`) are not supported; aliases (`*name`) are")
+            .into());
         }
     };
-    let mut cx = Ctx { sources, file, errors: Vec::new() };
+    let mut cx = Ctx {
+        sources,
+        file,
+        errors: Vec::new(),
+    };
     let Some(top) = root.as_mapping() else {
-        cx.err(&[], false, "expected a mapping with `version`, `sim`, `blocks` and `connections`");
+        cx.err(
+            &[],
+            false,
+            "expected a mapping with `version`, `sim`, `blocks` and `connections`",
+        );
         return Err(Diagnostics(cx.errors));
     };
     let (allowed, what) = match role {
@@ -135,14 +207,20 @@ pub fn parse(sources: &Sources, file: FileId, role: Role) -> Result<Doc, Diagnos
         }
         Some(v) if v.as_u64() == Some(1) => {}
         Some(v) => {
-            cx.err(&[key("version")], false, format!("unsupported version {v:?}: this ferrolink reads version 1"));
+            cx.err(
+                &[key("version")],
+                false,
+                format!("unsupported version {v:?}: this ferrolink reads version 1"),
+            );
         }
     }
 
     let sim = match (top.get("sim"), role) {
         (Some(v), Role::Diagram | Role::TestCase) => parse_sim(&mut cx, v),
         (None, Role::Diagram | Role::TestCase) => {
-            cx.err(&[], false, "missing `sim` section").notes.push("help: add `sim: { dt: 0.001, stop: 10 }`".into());
+            cx.err(&[], false, "missing `sim` section")
+                .notes
+                .push("help: add `sim: { dt: 0.001, stop: 10 }`".into());
             None
         }
         _ => None,
@@ -156,14 +234,22 @@ pub fn parse(sources: &Sources, file: FileId, role: Role) -> Result<Doc, Diagnos
                 match k.as_str() {
                     Some(name) if is_ident(name) => out.push((name.to_string(), v.clone())),
                     _ => {
-                        cx.err(&[key("params")], false, format!("parameter names must be identifiers, got {k:?}"));
+                        cx.err(
+                            &[key("params")],
+                            false,
+                            format!("parameter names must be identifiers, got {k:?}"),
+                        );
                     }
                 }
             }
             out
         }
         Some(_) => {
-            cx.err(&[key("params")], false, "`params` must be a mapping of names to values");
+            cx.err(
+                &[key("params")],
+                false,
+                "`params` must be a mapping of names to values",
+            );
             Vec::new()
         }
     };
@@ -176,7 +262,17 @@ pub fn parse(sources: &Sources, file: FileId, role: Role) -> Result<Doc, Diagnos
     let expect = top.get("expect").cloned();
 
     if cx.errors.is_empty() {
-        Ok(Doc { file, sim, params, inports, outports, blocks, connections, log, expect })
+        Ok(Doc {
+            file,
+            sim,
+            params,
+            inports,
+            outports,
+            blocks,
+            connections,
+            log,
+            expect,
+        })
     } else {
         Err(Diagnostics(cx.errors))
     }
@@ -192,10 +288,30 @@ fn parse_sim(cx: &mut Ctx, v: &Value) -> Option<SimSpec> {
             ok = false;
         }
     };
-    check(cx, "dt", sim.dt.is_finite() && sim.dt > 0.0, "`dt` must be a finite number of seconds > 0");
-    check(cx, "stop", sim.stop.is_finite() && sim.stop >= 0.0, "`stop` must be a finite number of seconds >= 0");
-    check(cx, "rtol", sim.rtol.is_finite() && sim.rtol > 0.0, "`rtol` must be > 0");
-    check(cx, "atol", sim.atol.is_finite() && sim.atol > 0.0, "`atol` must be > 0");
+    check(
+        cx,
+        "dt",
+        sim.dt.is_finite() && sim.dt > 0.0,
+        "`dt` must be a finite number of seconds > 0",
+    );
+    check(
+        cx,
+        "stop",
+        sim.stop.is_finite() && sim.stop >= 0.0,
+        "`stop` must be a finite number of seconds >= 0",
+    );
+    check(
+        cx,
+        "rtol",
+        sim.rtol.is_finite() && sim.rtol > 0.0,
+        "`rtol` must be > 0",
+    );
+    check(
+        cx,
+        "atol",
+        sim.atol.is_finite() && sim.atol > 0.0,
+        "`atol` must be > 0",
+    );
     ok.then_some(sim)
 }
 
@@ -207,19 +323,35 @@ fn parse_ports(cx: &mut Ctx, v: Option<&Value>, section: &str) -> Vec<PortDecl> 
             for (index, (k, w)) in m.iter().enumerate() {
                 let name = k.as_str().unwrap_or_default().to_string();
                 if !is_ident(&name) {
-                    cx.err(&[key(section)], false, format!("port names must be identifiers, got {k:?}"));
+                    cx.err(
+                        &[key(section)],
+                        false,
+                        format!("port names must be identifiers, got {k:?}"),
+                    );
                     continue;
                 }
                 match w.as_u64() {
-                    Some(w) if w >= 1 => out.push(PortDecl { name, width: w as usize, index }),
+                    Some(w) if w >= 1 => out.push(PortDecl {
+                        name,
+                        width: w as usize,
+                        index,
+                    }),
                     _ => {
-                        cx.err(&[key(section), key(&name)], false, format!("width of `{name}` must be an integer >= 1"));
+                        cx.err(
+                            &[key(section), key(&name)],
+                            false,
+                            format!("width of `{name}` must be an integer >= 1"),
+                        );
                     }
                 }
             }
         }
         Some(_) => {
-            cx.err(&[key(section)], false, format!("`{section}` must map port names to widths, e.g. `{{ r: 1 }}`"));
+            cx.err(
+                &[key(section)],
+                false,
+                format!("`{section}` must map port names to widths, e.g. `{{ r: 1 }}`"),
+            );
         }
     }
     out
@@ -233,7 +365,11 @@ fn parse_blocks(cx: &mut Ctx, v: Option<&Value>, role: Role) -> Vec<BlockEntry> 
             return Vec::new();
         }
         Some(_) => {
-            cx.err(&[key("blocks")], false, "`blocks` must be a list of `- id: ..., kind: ...` entries");
+            cx.err(
+                &[key("blocks")],
+                false,
+                "`blocks` must be a list of `- id: ..., kind: ...` entries",
+            );
             return Vec::new();
         }
     };
@@ -241,7 +377,11 @@ fn parse_blocks(cx: &mut Ctx, v: Option<&Value>, role: Role) -> Vec<BlockEntry> 
     for (index, item) in seq.iter().enumerate() {
         let path = [key("blocks"), PathSeg::Index(index)];
         let Some(m) = item.as_mapping() else {
-            cx.err(&path, false, "a block entry must be a mapping with `id` and `kind`");
+            cx.err(
+                &path,
+                false,
+                "a block entry must be a mapping with `id` and `kind`",
+            );
             continue;
         };
         cx.check_keys(m, &path, BLOCK_KEYS, "a block entry");
@@ -254,8 +394,14 @@ fn parse_blocks(cx: &mut Ctx, v: Option<&Value>, role: Role) -> Vec<BlockEntry> 
                 s.clone()
             }
             Some(other) => {
-                cx.err(&[key("blocks"), PathSeg::Index(index), key("id")], false,
-                    format!("a block id must be an identifier (letters, digits, `_`; no dots), got {}", show(other)));
+                cx.err(
+                    &[key("blocks"), PathSeg::Index(index), key("id")],
+                    false,
+                    format!(
+                        "a block id must be an identifier (letters, digits, `_`; no dots), got {}",
+                        show(other)
+                    ),
+                );
                 continue;
             }
             None => {
@@ -264,16 +410,32 @@ fn parse_blocks(cx: &mut Ctx, v: Option<&Value>, role: Role) -> Vec<BlockEntry> 
             }
         };
         if let Some(first) = out.iter().find(|b| b.id == id) {
-            let line = Diagnostic::at(cx.sources, cx.file, &[key("blocks"), PathSeg::Index(first.index), key("id")], false, "").pos.line;
-            cx.err(&[key("blocks"), PathSeg::Index(index), key("id")], false, format!("duplicate block id `{id}`"))
-                .notes
-                .push(format!("note: `{id}` is first defined on line {line}"));
+            let line = Diagnostic::at(
+                cx.sources,
+                cx.file,
+                &[key("blocks"), PathSeg::Index(first.index), key("id")],
+                false,
+                "",
+            )
+            .pos
+            .line;
+            cx.err(
+                &[key("blocks"), PathSeg::Index(index), key("id")],
+                false,
+                format!("duplicate block id `{id}`"),
+            )
+            .notes
+            .push(format!("note: `{id}` is first defined on line {line}"));
             continue;
         }
         let kind = match m.get("kind") {
             Some(Value::String(s)) => s.clone(),
             Some(other) => {
-                cx.err(&[key("blocks"), PathSeg::Index(index), key("kind")], false, format!("`kind` must be a name, got {}", show(other)));
+                cx.err(
+                    &[key("blocks"), PathSeg::Index(index), key("kind")],
+                    false,
+                    format!("`kind` must be a name, got {}", show(other)),
+                );
                 continue;
             }
             None => {
@@ -285,25 +447,43 @@ fn parse_blocks(cx: &mut Ctx, v: Option<&Value>, role: Role) -> Vec<BlockEntry> 
             None | Some(Value::Null) => Value::Null,
             Some(p @ Value::Mapping(_)) => p.clone(),
             Some(_) => {
-                cx.err(&[key("blocks"), PathSeg::Index(index), key("params")], false, "`params` must be a mapping of parameter names to values");
+                cx.err(
+                    &[key("blocks"), PathSeg::Index(index), key("params")],
+                    false,
+                    "`params` must be a mapping of parameter names to values",
+                );
                 Value::Null
             }
         };
-        let sample_time = m.get("sample_time").and_then(|v| parse_sample_time(cx, v, index));
+        let sample_time = m
+            .get("sample_time")
+            .and_then(|v| parse_sample_time(cx, v, index));
         let file = match m.get("file") {
             None => None,
             Some(Value::String(s)) if kind == "subsystem" => Some(s.clone()),
             Some(Value::String(_)) => {
-                cx.err(&[key("blocks"), PathSeg::Index(index), key("file")], true, "`file` is only for `kind: subsystem`");
+                cx.err(
+                    &[key("blocks"), PathSeg::Index(index), key("file")],
+                    true,
+                    "`file` is only for `kind: subsystem`",
+                );
                 None
             }
             Some(_) => {
-                cx.err(&[key("blocks"), PathSeg::Index(index), key("file")], false, "`file` must be a path");
+                cx.err(
+                    &[key("blocks"), PathSeg::Index(index), key("file")],
+                    false,
+                    "`file` must be a path",
+                );
                 None
             }
         };
         if kind == "subsystem" && file.is_none() && m.get("file").is_none() {
-            cx.err(&path, false, format!("subsystem `{id}` needs `file: path/to/subsystem.yaml`"));
+            cx.err(
+                &path,
+                false,
+                format!("subsystem `{id}` needs `file: path/to/subsystem.yaml`"),
+            );
         }
         let log = match m.get("log") {
             None => None,
@@ -315,17 +495,33 @@ fn parse_blocks(cx: &mut Ctx, v: Option<&Value>, role: Role) -> Vec<BlockEntry> 
                 match lm.get("every").map(|e| e.as_u64()) {
                     Some(Some(n)) if n >= 1 => Some(BlockLog::Every(n)),
                     _ => {
-                        cx.err(&lp, false, "a block's `log` is `false` or `{ every: N }` with N >= 1");
+                        cx.err(
+                            &lp,
+                            false,
+                            "a block's `log` is `false` or `{ every: N }` with N >= 1",
+                        );
                         None
                     }
                 }
             }
             Some(_) => {
-                cx.err(&[key("blocks"), PathSeg::Index(index), key("log")], false, "a block's `log` is `false` or `{ every: N }` with N >= 1");
+                cx.err(
+                    &[key("blocks"), PathSeg::Index(index), key("log")],
+                    false,
+                    "a block's `log` is `false` or `{ every: N }` with N >= 1",
+                );
                 None
             }
         };
-        out.push(BlockEntry { index, id, kind, params, sample_time, file, log });
+        out.push(BlockEntry {
+            index,
+            id,
+            kind,
+            params,
+            sample_time,
+            file,
+            log,
+        });
     }
     out
 }
@@ -336,9 +532,16 @@ fn parse_sample_time(cx: &mut Ctx, v: &Value, index: usize) -> Option<SampleTime
     match v {
         Value::String(s) if s == "continuous" => Some(SampleTime::Continuous),
         Value::Number(n) => match n.as_f64() {
-            Some(p) if p.is_finite() && p > 0.0 => Some(SampleTime::Discrete { period: p, offset: 0.0 }),
+            Some(p) if p.is_finite() && p > 0.0 => Some(SampleTime::Discrete {
+                period: p,
+                offset: 0.0,
+            }),
             _ => {
-                cx.err(&path, false, "the sample period must be a number of seconds > 0");
+                cx.err(
+                    &path,
+                    false,
+                    "the sample period must be a number of seconds > 0",
+                );
                 None
             }
         },
@@ -347,11 +550,20 @@ fn parse_sample_time(cx: &mut Ctx, v: &Value, index: usize) -> Option<SampleTime
             let period = m.get("period").and_then(Value::as_f64);
             let offset = m.get("offset").map_or(Some(0.0), Value::as_f64);
             match (period, offset) {
-                (Some(p), Some(o)) if p.is_finite() && p > 0.0 && o.is_finite() && o >= 0.0 && o < p => {
-                    Some(SampleTime::Discrete { period: p, offset: o })
+                (Some(p), Some(o))
+                    if p.is_finite() && p > 0.0 && o.is_finite() && o >= 0.0 && o < p =>
+                {
+                    Some(SampleTime::Discrete {
+                        period: p,
+                        offset: o,
+                    })
                 }
                 _ => {
-                    cx.err(&path, false, "`sample_time` needs `period` > 0 and 0 <= `offset` < `period`");
+                    cx.err(
+                        &path,
+                        false,
+                        "`sample_time` needs `period` > 0 and 0 <= `offset` < `period`",
+                    );
                     None
                 }
             }
@@ -368,7 +580,11 @@ fn parse_connections(cx: &mut Ctx, v: Option<&Value>) -> Vec<ConnEntry> {
         None | Some(Value::Null) => return Vec::new(),
         Some(Value::Sequence(s)) => s,
         Some(_) => {
-            cx.err(&[key("connections")], false, "`connections` must be a list of `src.port -> dst.port` strings");
+            cx.err(
+                &[key("connections")],
+                false,
+                "`connections` must be a list of `src.port -> dst.port` strings",
+            );
             return Vec::new();
         }
     };
@@ -376,11 +592,23 @@ fn parse_connections(cx: &mut Ctx, v: Option<&Value>) -> Vec<ConnEntry> {
     for (index, item) in seq.iter().enumerate() {
         let path = [key("connections"), PathSeg::Index(index)];
         let Some(text) = item.as_str() else {
-            cx.err(&path, false, format!("a connection is a string `src.port -> dst.port`, got {}", show(item)));
+            cx.err(
+                &path,
+                false,
+                format!(
+                    "a connection is a string `src.port -> dst.port`, got {}",
+                    show(item)
+                ),
+            );
             continue;
         };
         match parse_connection(text) {
-            Ok((src, dsts)) => out.push(ConnEntry { index, text: text.to_string(), src, dsts }),
+            Ok((src, dsts)) => out.push(ConnEntry {
+                index,
+                text: text.to_string(),
+                src,
+                dsts,
+            }),
             Err((offset, len, msg)) => {
                 let d = conn_diag(cx.sources, cx.file, index, offset, len, msg);
                 cx.errors.push(d);
@@ -391,17 +619,38 @@ fn parse_connections(cx: &mut Ctx, v: Option<&Value>) -> Vec<ConnEntry> {
 }
 
 /// A diagnostic pointing at characters `offset..offset+len` of connection `index`.
-pub fn conn_diag(sources: &Sources, file: FileId, index: usize, offset: usize, len: usize, msg: impl Into<String>) -> Diagnostic {
-    let d = Diagnostic::at(sources, file, &[key("connections"), PathSeg::Index(index)], false, msg);
+pub fn conn_diag(
+    sources: &Sources,
+    file: FileId,
+    index: usize,
+    offset: usize,
+    len: usize,
+    msg: impl Into<String>,
+) -> Diagnostic {
+    let d = Diagnostic::at(
+        sources,
+        file,
+        &[key("connections"), PathSeg::Index(index)],
+        false,
+        msg,
+    );
     // The located column is the scalar's start; skip an opening quote.
-    let quoted = d.line_text.as_deref().and_then(|l| l.chars().nth(d.pos.col - 1)).is_some_and(|c| c == '"' || c == '\'');
+    let quoted = d
+        .line_text
+        .as_deref()
+        .and_then(|l| l.chars().nth(d.pos.col - 1))
+        .is_some_and(|c| c == '"' || c == '\'');
     d.shift(offset + usize::from(quoted), len)
 }
 
 /// Parses `src.port -> dst.port, dst2.port[0..3]`; on error returns (offset, len, message).
 pub fn parse_connection(text: &str) -> Result<(Endpoint, Vec<Endpoint>), (usize, usize, String)> {
     let Some(arrow) = text.find("->") else {
-        return Err((0, text.len(), "expected `src.port -> dst.port`: no `->`".into()));
+        return Err((
+            0,
+            text.len(),
+            "expected `src.port -> dst.port`: no `->`".into(),
+        ));
     };
     let src = parse_endpoint(text, 0, arrow)?;
     let mut dsts = Vec::new();
@@ -426,7 +675,9 @@ fn parse_endpoint(text: &str, from: usize, to: usize) -> Result<Endpoint, (usize
         None => (s, None),
         Some(b) => {
             let Some(inner) = s[b..].strip_prefix('[').and_then(|r| r.strip_suffix(']')) else {
-                return fail(format!("bad element selection in `{s}`: expected `[i]`, `[a..b]` or `[a..=b]`"));
+                return fail(format!(
+                    "bad element selection in `{s}`: expected `[i]`, `[a..b]` or `[a..=b]`"
+                ));
             };
             match parse_selection(inner) {
                 Some(sel) => (&s[..b], Some(sel)),
@@ -438,22 +689,36 @@ fn parse_endpoint(text: &str, from: usize, to: usize) -> Result<Endpoint, (usize
         return fail(format!("expected `block.port`, got `{s}`"));
     };
     if !is_ident(block) || !is_ident(port) {
-        return fail(format!("expected `block.port` with identifiers (letters, digits, `_`), got `{s}`"));
+        return fail(format!(
+            "expected `block.port` with identifiers (letters, digits, `_`), got `{s}`"
+        ));
     }
-    Ok(Endpoint { block: block.into(), port: port.into(), sel, offset, len: s.len() })
+    Ok(Endpoint {
+        block: block.into(),
+        port: port.into(),
+        sel,
+        offset,
+        len: s.len(),
+    })
 }
 
 fn parse_selection(inner: &str) -> Option<Selection> {
     let num = |s: &str| s.trim().parse::<usize>().ok();
     if let Some((a, b)) = inner.split_once("..=") {
         let (a, b) = (num(a)?, num(b)?);
-        (a <= b).then_some(Selection { start: a, end: b + 1 })
+        (a <= b).then_some(Selection {
+            start: a,
+            end: b + 1,
+        })
     } else if let Some((a, b)) = inner.split_once("..") {
         let (a, b) = (num(a)?, num(b)?);
         (a < b).then_some(Selection { start: a, end: b })
     } else {
         let i = num(inner)?;
-        Some(Selection { start: i, end: i + 1 })
+        Some(Selection {
+            start: i,
+            end: i + 1,
+        })
     }
 }
 
@@ -463,7 +728,11 @@ fn parse_log(cx: &mut Ctx, v: Option<&Value>) -> LogSpec {
         None | Some(Value::Null) => return log,
         Some(Value::Mapping(m)) => m,
         Some(_) => {
-            cx.err(&[key("log")], false, "`log` must be a mapping: `{ every: 1, signals: all }`");
+            cx.err(
+                &[key("log")],
+                false,
+                "`log` must be a mapping: `{ every: 1, signals: all }`",
+            );
             return log;
         }
     };
@@ -472,7 +741,11 @@ fn parse_log(cx: &mut Ctx, v: Option<&Value>) -> LogSpec {
         match e.as_u64() {
             Some(n) if n >= 1 => log.every = n,
             _ => {
-                cx.err(&[key("log"), key("every")], false, "`every` must be an integer >= 1 (log every N-th step)");
+                cx.err(
+                    &[key("log"), key("every")],
+                    false,
+                    "`every` must be an integer >= 1 (log every N-th step)",
+                );
             }
         }
     }
@@ -485,14 +758,22 @@ fn parse_log(cx: &mut Ctx, v: Option<&Value>) -> LogSpec {
                 match it.as_str() {
                     Some(s) => names.push(s.to_string()),
                     None => {
-                        cx.err(&[key("log"), key("signals"), PathSeg::Index(i)], false, "a logged signal is `block` or `block.port`");
+                        cx.err(
+                            &[key("log"), key("signals"), PathSeg::Index(i)],
+                            false,
+                            "a logged signal is `block` or `block.port`",
+                        );
                     }
                 }
             }
             log.signals = SignalSelection::List(names);
         }
         Some(_) => {
-            cx.err(&[key("log"), key("signals")], false, "`signals` is `all` or a list of `block.port` names");
+            cx.err(
+                &[key("log"), key("signals")],
+                false,
+                "`signals` is `all` or a list of `block.port` names",
+            );
         }
     }
     log
@@ -501,7 +782,8 @@ fn parse_log(cx: &mut Ctx, v: Option<&Value>) -> LogSpec {
 /// Letters, digits and `_`, not starting with a digit.
 pub fn is_ident(s: &str) -> bool {
     let mut c = s.chars();
-    matches!(c.next(), Some(ch) if ch.is_ascii_alphabetic() || ch == '_') && c.all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
+    matches!(c.next(), Some(ch) if ch.is_ascii_alphabetic() || ch == '_')
+        && c.all(|ch| ch.is_ascii_alphanumeric() || ch == '_')
 }
 
 fn show(v: &Value) -> String {
@@ -517,7 +799,10 @@ fn show(v: &Value) -> String {
 }
 
 /// Suggestion helper re-exported for other passes.
-pub fn suggest_name<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+pub fn suggest_name<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
     did_you_mean(name, candidates)
 }
 

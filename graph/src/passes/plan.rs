@@ -132,7 +132,14 @@ pub fn plan(
     // in file order.
     let mut port_start: Vec<Vec<usize>> = Vec::with_capacity(w.blocks.len());
     for b in &w.blocks {
-        port_start.push(b.block.spec().output_offsets().iter().map(|o| ns + o).collect());
+        port_start.push(
+            b.block
+                .spec()
+                .output_offsets()
+                .iter()
+                .map(|o| ns + o)
+                .collect(),
+        );
         ns += b.block.spec().output_width();
     }
     let mut gathers: Vec<Gather> = Vec::new();
@@ -193,7 +200,10 @@ pub fn plan(
     let subsystems = w
         .subs
         .iter()
-        .map(|s| SubsystemInfo { path: s.path.clone(), file: sources.get(s.inner).display.clone() })
+        .map(|s| SubsystemInfo {
+            path: s.path.clone(),
+            file: sources.get(s.inner).display.clone(),
+        })
         .collect();
     Ok(Plan {
         sources,
@@ -213,7 +223,11 @@ pub fn plan(
 }
 
 /// Which ports of each block the `log.signals` selection names (`None`: not logged).
-fn log_selection(sources: &Sources, w: &Wired, errors: &mut Vec<Diagnostic>) -> Vec<Option<Vec<bool>>> {
+fn log_selection(
+    sources: &Sources,
+    w: &Wired,
+    errors: &mut Vec<Diagnostic>,
+) -> Vec<Option<Vec<bool>>> {
     let all = |b: &crate::passes::instantiate::Inst| vec![true; b.block.spec().outputs().len()];
     match &w.log.signals {
         SignalSelection::All => w.blocks.iter().map(|b| Some(all(b))).collect(),
@@ -242,13 +256,29 @@ fn log_selection(sources: &Sources, w: &Wired, errors: &mut Vec<Diagnostic>) -> 
                     let names: Vec<String> = w
                         .blocks
                         .iter()
-                        .flat_map(|b| b.block.spec().outputs().iter().map(move |p| format!("{}.{}", b.path, p.name)))
+                        .flat_map(|b| {
+                            b.block
+                                .spec()
+                                .outputs()
+                                .iter()
+                                .map(move |p| format!("{}.{}", b.path, p.name))
+                        })
                         .collect();
-                    let path = [PathSeg::Key("log".into()), PathSeg::Key("signals".into()), PathSeg::Index(i)];
+                    let path = [
+                        PathSeg::Key("log".into()),
+                        PathSeg::Key("signals".into()),
+                        PathSeg::Index(i),
+                    ];
                     let root = sources.files().first().map_or(FileId(0), |_| FileId(0));
                     errors.push(
-                        Diagnostic::at(sources, root, &path, false, format!("no block or output `{name}` to log"))
-                            .suggest(name, names.iter().map(String::as_str)),
+                        Diagnostic::at(
+                            sources,
+                            root,
+                            &path,
+                            false,
+                            format!("no block or output `{name}` to log"),
+                        )
+                        .suggest(name, names.iter().map(String::as_str)),
                     );
                 }
             }

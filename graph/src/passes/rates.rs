@@ -52,20 +52,35 @@ pub fn rates(sources: &Sources, w: &Wired) -> Result<Vec<Rate>, Diagnostics> {
     for b in &w.blocks {
         let rate = match b.block.spec().sample() {
             SampleTime::Continuous => Rate::Continuous,
-            SampleTime::BaseRate => Rate::Discrete { period: 1, offset: 0 },
+            SampleTime::BaseRate => Rate::Discrete {
+                period: 1,
+                offset: 0,
+            },
             SampleTime::Discrete { period, offset } => {
                 let p = to_steps(period, dt).filter(|&p| p >= 1);
                 let o = to_steps(offset, dt);
                 match (p, o) {
-                    (Some(p), Some(o)) => Rate::Discrete { period: p, offset: o },
+                    (Some(p), Some(o)) => Rate::Discrete {
+                        period: p,
+                        offset: o,
+                    },
                     _ => {
                         let bad = if p.is_none() { period } else { offset };
-                        let what = if p.is_none() { "sample period" } else { "sample offset" };
+                        let what = if p.is_none() {
+                            "sample period"
+                        } else {
+                            "sample offset"
+                        };
                         let ratio = bad / dt;
                         let lo = (ratio.floor().max(1.0)) * dt;
                         let hi = (ratio.ceil().max(1.0)) * dt;
-                        let mut path = vec![PathSeg::Key("blocks".into()), PathSeg::Index(b.entry), PathSeg::Key("sample_time".into())];
-                        if crate::locate::locate(&sources.get(b.file).text, &path, false).is_none() {
+                        let mut path = vec![
+                            PathSeg::Key("blocks".into()),
+                            PathSeg::Index(b.entry),
+                            PathSeg::Key("sample_time".into()),
+                        ];
+                        if crate::locate::locate(&sources.get(b.file).text, &path, false).is_none()
+                        {
                             path.pop();
                             path.push(PathSeg::Key("params".into()));
                         }
@@ -98,7 +113,13 @@ mod tests {
         assert_eq!(to_steps(0.1, 0.001), Some(100));
         assert_eq!(to_steps(0.0015, 0.001), None);
         assert_eq!(to_steps(0.0, 0.001), Some(0));
-        let r = Rate::Discrete { period: 3, offset: 1 };
-        assert_eq!((r.hit(0), r.hit(1), r.hit(4), r.hit(5)), (None, Some(0), Some(1), None));
+        let r = Rate::Discrete {
+            period: 3,
+            offset: 1,
+        };
+        assert_eq!(
+            (r.hit(0), r.hit(1), r.hit(4), r.hit(5)),
+            (None, Some(0), Some(1), None)
+        );
     }
 }

@@ -74,14 +74,32 @@ pub struct Wired {
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 enum Sink {
-    In { block: usize, port: usize, elem: usize },
-    Virt { sub: usize, inport: bool, port: usize, elem: usize },
+    In {
+        block: usize,
+        port: usize,
+        elem: usize,
+    },
+    Virt {
+        sub: usize,
+        inport: bool,
+        port: usize,
+        elem: usize,
+    },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 enum Src {
-    Out { block: usize, port: usize, elem: usize },
-    Virt { sub: usize, inport: bool, port: usize, elem: usize },
+    Out {
+        block: usize,
+        port: usize,
+        elem: usize,
+    },
+    Virt {
+        sub: usize,
+        inport: bool,
+        port: usize,
+        elem: usize,
+    },
 }
 
 enum Node {
@@ -98,13 +116,27 @@ struct Resolved {
 
 #[derive(Clone, Copy)]
 enum Target {
-    Port { block: usize, port: usize },
-    Virt { sub: usize, inport: bool, port: usize },
+    Port {
+        block: usize,
+        port: usize,
+    },
+    Virt {
+        sub: usize,
+        inport: bool,
+        port: usize,
+    },
 }
 
 /// Runs the pass.
 pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics> {
-    let Instantiated { sim, log, blocks, subs, wires, params } = inst;
+    let Instantiated {
+        sim,
+        log,
+        blocks,
+        subs,
+        wires,
+        params,
+    } = inst;
     let mut errors = Vec::new();
     let mut names: HashMap<&str, Node> = HashMap::new();
     for (i, b) in blocks.iter().enumerate() {
@@ -113,7 +145,11 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
     for (i, s) in subs.iter().enumerate() {
         names.insert(s.path.as_str(), Node::Sub(i));
     }
-    let sub_of_scope: HashMap<String, usize> = subs.iter().enumerate().map(|(i, s)| (format!("{}.", s.path), i)).collect();
+    let sub_of_scope: HashMap<String, usize> = subs
+        .iter()
+        .enumerate()
+        .map(|(i, s)| (format!("{}.", s.path), i))
+        .collect();
     let scope_ids = |scope: &str| -> Vec<String> {
         names
             .keys()
@@ -125,8 +161,18 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
 
     let mut drivers_of: HashMap<Sink, Vec<(Src, WireOrigin)>> = HashMap::new();
     for w in &wires {
-        let origin = WireOrigin { file: w.file, conn: w.conn };
-        let cx = EndCx { sources, blocks: &blocks, subs: &subs, names: &names, sub_of_scope: &sub_of_scope, wire: w };
+        let origin = WireOrigin {
+            file: w.file,
+            conn: w.conn,
+        };
+        let cx = EndCx {
+            sources,
+            blocks: &blocks,
+            subs: &subs,
+            names: &names,
+            sub_of_scope: &sub_of_scope,
+            wire: w,
+        };
         let src = cx.resolve(&w.src, true, &scope_ids(&w.scope));
         let dst = cx.resolve(&w.dst, false, &scope_ids(&w.scope));
         let (src, dst) = match (src, dst) {
@@ -147,12 +193,30 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
         }
         for k in 0..ns {
             let s = match src.target {
-                Target::Port { block, port } => Src::Out { block, port, elem: src.start + k },
-                Target::Virt { sub, inport, port } => Src::Virt { sub, inport, port, elem: src.start + k },
+                Target::Port { block, port } => Src::Out {
+                    block,
+                    port,
+                    elem: src.start + k,
+                },
+                Target::Virt { sub, inport, port } => Src::Virt {
+                    sub,
+                    inport,
+                    port,
+                    elem: src.start + k,
+                },
             };
             let d = match dst.target {
-                Target::Port { block, port } => Sink::In { block, port, elem: dst.start + k },
-                Target::Virt { sub, inport, port } => Sink::Virt { sub, inport, port, elem: dst.start + k },
+                Target::Port { block, port } => Sink::In {
+                    block,
+                    port,
+                    elem: dst.start + k,
+                },
+                Target::Virt { sub, inport, port } => Sink::Virt {
+                    sub,
+                    inport,
+                    port,
+                    elem: dst.start + k,
+                },
             };
             drivers_of.entry(d).or_default().push((s, origin));
         }
@@ -160,19 +224,35 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
 
     // Driven twice: report at the second wire, once per (sink port, wire).
     let mut reported = std::collections::HashSet::new();
-    let mut twice: Vec<(&Sink, &Vec<(Src, WireOrigin)>)> = drivers_of.iter().filter(|(_, v)| v.len() > 1).collect();
+    let mut twice: Vec<(&Sink, &Vec<(Src, WireOrigin)>)> =
+        drivers_of.iter().filter(|(_, v)| v.len() > 1).collect();
     twice.sort_by_key(|(_, v)| (v[1].1.file, v[1].1.conn));
     for (sink, v) in twice {
         let (first, second) = (v[0].1, v[1].1);
-        let w = wires.iter().find(|w| w.file == second.file && w.conn == second.conn).expect("origin is a wire");
+        let w = wires
+            .iter()
+            .find(|w| w.file == second.file && w.conn == second.conn)
+            .expect("origin is a wire");
         let what = sink_name(sink, &blocks, &subs);
         if !reported.insert((what.clone(), second)) {
             continue;
         }
-        let first_line = conn_diag(sources, first.file, first.conn, 0, 1, "").pos.line;
-        let d = conn_diag(sources, w.file, w.conn, w.dst.offset, w.dst.len, format!("input `{what}` is driven twice"))
-            .note(format!("it is already driven by the connection on line {first_line} of {}", sources.get(first.file).display))
-            .help("an input takes exactly one source; add a `sum` block to combine signals");
+        let first_line = conn_diag(sources, first.file, first.conn, 0, 1, "")
+            .pos
+            .line;
+        let d = conn_diag(
+            sources,
+            w.file,
+            w.conn,
+            w.dst.offset,
+            w.dst.len,
+            format!("input `{what}` is driven twice"),
+        )
+        .note(format!(
+            "it is already driven by the connection on line {first_line} of {}",
+            sources.get(first.file).display
+        ))
+        .help("an input takes exactly one source; add a `sum` block to combine signals");
         errors.push(d);
     }
 
@@ -186,7 +266,11 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
         for (pi, p) in b.block.spec().inputs().iter().enumerate() {
             let mut unconnected = Vec::new();
             for e in 0..p.width {
-                let Some(list) = drivers_of.get(&Sink::In { block: bi, port: pi, elem: e }) else {
+                let Some(list) = drivers_of.get(&Sink::In {
+                    block: bi,
+                    port: pi,
+                    elem: e,
+                }) else {
                     unconnected.push(e);
                     continue;
                 };
@@ -194,10 +278,27 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
                 let mut hops = 0;
                 let found = loop {
                     match src {
-                        Src::Out { block, port, elem } => break Some(Driver { block, port, elem, origin }),
-                        Src::Virt { sub, inport, port, elem } => {
+                        Src::Out { block, port, elem } => {
+                            break Some(Driver {
+                                block,
+                                port,
+                                elem,
+                                origin,
+                            })
+                        }
+                        Src::Virt {
+                            sub,
+                            inport,
+                            port,
+                            elem,
+                        } => {
                             hops += 1;
-                            match drivers_of.get(&Sink::Virt { sub, inport, port, elem }) {
+                            match drivers_of.get(&Sink::Virt {
+                                sub,
+                                inport,
+                                port,
+                                elem,
+                            }) {
                                 Some(l) if hops <= blocks.len() + subs.len() + 1 => src = l[0].0,
                                 Some(_) => {
                                     if missing_virtual.insert((sub, inport, port)) {
@@ -208,7 +309,9 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
                                 }
                                 None => {
                                     if missing_virtual.insert((sub, inport, port)) {
-                                        errors.push(unconnected_virtual(sources, &subs[sub], inport, port));
+                                        errors.push(unconnected_virtual(
+                                            sources, &subs[sub], inport, port,
+                                        ));
                                     }
                                     break None;
                                 }
@@ -224,11 +327,26 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
                 let which = if unconnected.len() == p.width {
                     format!("input `{}.{}` is not connected", b.path, p.name)
                 } else {
-                    format!("elements {} of input `{}.{}` are not connected", ranges(&unconnected), b.path, p.name)
+                    format!(
+                        "elements {} of input `{}.{}` are not connected",
+                        ranges(&unconnected),
+                        b.path,
+                        p.name
+                    )
                 };
                 let d = Diagnostic::at(sources, b.file, &entry_id_path(b.entry), false, which)
-                    .note(format!("`{}.{}` has {} element{}", b.path, p.name, p.width, plural(p.width)))
-                    .help(format!("add a connection such as `source.y -> {}.{}`", local_id(b, sources), p.name));
+                    .note(format!(
+                        "`{}.{}` has {} element{}",
+                        b.path,
+                        p.name,
+                        p.width,
+                        plural(p.width)
+                    ))
+                    .help(format!(
+                        "add a connection such as `source.y -> {}.{}`",
+                        local_id(b, sources),
+                        p.name
+                    ));
                 errors.push(d);
             }
         }
@@ -246,12 +364,29 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
                 let key = (d.block, d.port, pi);
                 if !seen.contains(&key) {
                     seen.push(key);
-                    graph.add_edge(nodes[d.block], nodes[bi], PortWire { src_port: d.port, dst_port: pi, origin: d.origin });
+                    graph.add_edge(
+                        nodes[d.block],
+                        nodes[bi],
+                        PortWire {
+                            src_port: d.port,
+                            dst_port: pi,
+                            origin: d.origin,
+                        },
+                    );
                 }
             }
         }
     }
-    Ok(Wired { sim, log, params, blocks, subs, drivers, graph, nodes })
+    Ok(Wired {
+        sim,
+        log,
+        params,
+        blocks,
+        subs,
+        drivers,
+        graph,
+        nodes,
+    })
 }
 
 struct EndCx<'a> {
@@ -265,32 +400,49 @@ struct EndCx<'a> {
 
 impl EndCx<'_> {
     fn err(&self, ep: &Endpoint, msg: String) -> Diagnostic {
-        conn_diag(self.sources, self.wire.file, self.wire.conn, ep.offset, ep.len, msg)
+        conn_diag(
+            self.sources,
+            self.wire.file,
+            self.wire.conn,
+            ep.offset,
+            ep.len,
+            msg,
+        )
     }
 
     fn resolve(&self, ep: &Endpoint, is_src: bool, ids: &[String]) -> Result<Resolved, Diagnostic> {
         let scope = &self.wire.scope;
         let side = if is_src { "source" } else { "destination" };
-        let (target, ports): (Target, Vec<(String, usize)>) = if !scope.is_empty() && (ep.block == "in" || ep.block == "out") {
+        let (target, ports): (Target, Vec<(String, usize)>) = if !scope.is_empty()
+            && (ep.block == "in" || ep.block == "out")
+        {
             let sub = self.sub_of_scope[scope];
             let s = &self.subs[sub];
             let inport = ep.block == "in";
             if inport != is_src {
                 let msg = if inport {
-                    format!("`in.{}` is an inport of this subsystem: it can only be a source", ep.port)
+                    format!(
+                        "`in.{}` is an inport of this subsystem: it can only be a source",
+                        ep.port
+                    )
                 } else {
-                    format!("`out.{}` is an outport of this subsystem: it can only be a destination", ep.port)
+                    format!(
+                        "`out.{}` is an outport of this subsystem: it can only be a destination",
+                        ep.port
+                    )
                 };
                 return Err(self.err(ep, msg));
             }
             let decl = if inport { &s.inports } else { &s.outports };
-            let ports: Vec<(String, usize)> = decl.iter().map(|p| (p.name.clone(), p.width)).collect();
+            let ports: Vec<(String, usize)> =
+                decl.iter().map(|p| (p.name.clone(), p.width)).collect();
             match decl.iter().position(|p| p.name == ep.port) {
                 Some(port) => (Target::Virt { sub, inport, port }, ports),
                 None => {
                     let names: Vec<&str> = decl.iter().map(|p| p.name.as_str()).collect();
                     let what = if inport { "inport" } else { "outport" };
-                    return Err(self.err(ep, format!("this subsystem has no {what} `{}`", ep.port))
+                    return Err(self
+                        .err(ep, format!("this subsystem has no {what} `{}`", ep.port))
                         .suggest(&ep.port, names.iter().copied())
                         .note(format!("declared {what}s: {}", one_of(&names))));
                 }
@@ -299,31 +451,48 @@ impl EndCx<'_> {
             let full = format!("{scope}{}", ep.block);
             match self.names.get(full.as_str()) {
                 None => {
-                    let mut d = self.err(ep, format!("unknown block `{}` in {side} `{ep}`", ep.block))
+                    let mut d = self
+                        .err(ep, format!("unknown block `{}` in {side} `{ep}`", ep.block))
                         .suggest(&ep.block, ids.iter().map(String::as_str));
                     let mut ids = ids.to_vec();
                     ids.sort();
                     d = d.note(format!("blocks here: {}", one_of(&ids)));
                     if !scope.is_empty() {
-                        d = d.note("inside a subsystem, `in.NAME` and `out.NAME` are its own ports");
+                        d = d
+                            .note("inside a subsystem, `in.NAME` and `out.NAME` are its own ports");
                     }
                     return Err(d);
                 }
                 Some(Node::Block(b)) => {
                     let spec = self.blocks[*b].block.spec();
-                    let (mine, other) = if is_src { (spec.outputs(), spec.inputs()) } else { (spec.inputs(), spec.outputs()) };
-                    let ports: Vec<(String, usize)> = mine.iter().map(|p| (p.name.clone(), p.width)).collect();
+                    let (mine, other) = if is_src {
+                        (spec.outputs(), spec.inputs())
+                    } else {
+                        (spec.inputs(), spec.outputs())
+                    };
+                    let ports: Vec<(String, usize)> =
+                        mine.iter().map(|p| (p.name.clone(), p.width)).collect();
                     match mine.iter().position(|p| p.name == ep.port) {
                         Some(port) => (Target::Port { block: *b, port }, ports),
                         None => {
                             let names: Vec<&str> = mine.iter().map(|p| p.name.as_str()).collect();
-                            let (dir, odir) = if is_src { ("output", "input") } else { ("input", "output") };
+                            let (dir, odir) = if is_src {
+                                ("output", "input")
+                            } else {
+                                ("input", "output")
+                            };
                             let kind = self.blocks[*b].kind.name;
                             let mut d = if other.iter().any(|p| p.name == ep.port) {
                                 self.err(ep, format!("`{}` is an {odir} of `{}`, not an {dir}: wires run from outputs to inputs", ep.port, ep.block))
                             } else {
-                                self.err(ep, format!("block `{}` (kind `{kind}`) has no {dir} `{}`", ep.block, ep.port))
-                                    .suggest(&ep.port, names.iter().copied())
+                                self.err(
+                                    ep,
+                                    format!(
+                                        "block `{}` (kind `{kind}`) has no {dir} `{}`",
+                                        ep.block, ep.port
+                                    ),
+                                )
+                                .suggest(&ep.port, names.iter().copied())
                             };
                             d = d.note(format!("{dir}s of `{}`: {}", ep.block, one_of(&names)));
                             return Err(d);
@@ -333,13 +502,25 @@ impl EndCx<'_> {
                 Some(Node::Sub(s)) => {
                     let sub = &self.subs[*s];
                     let decl = if is_src { &sub.outports } else { &sub.inports };
-                    let ports: Vec<(String, usize)> = decl.iter().map(|p| (p.name.clone(), p.width)).collect();
+                    let ports: Vec<(String, usize)> =
+                        decl.iter().map(|p| (p.name.clone(), p.width)).collect();
                     match decl.iter().position(|p| p.name == ep.port) {
-                        Some(port) => (Target::Virt { sub: *s, inport: !is_src, port }, ports),
+                        Some(port) => (
+                            Target::Virt {
+                                sub: *s,
+                                inport: !is_src,
+                                port,
+                            },
+                            ports,
+                        ),
                         None => {
                             let names: Vec<&str> = decl.iter().map(|p| p.name.as_str()).collect();
                             let dir = if is_src { "outport" } else { "inport" };
-                            return Err(self.err(ep, format!("subsystem `{}` has no {dir} `{}`", ep.block, ep.port))
+                            return Err(self
+                                .err(
+                                    ep,
+                                    format!("subsystem `{}` has no {dir} `{}`", ep.block, ep.port),
+                                )
                                 .suggest(&ep.port, names.iter().copied())
                                 .note(format!("{dir}s of `{}`: {}", ep.block, one_of(&names))));
                         }
@@ -347,7 +528,10 @@ impl EndCx<'_> {
                 }
             }
         };
-        let width = ports.iter().find(|(n, _)| *n == ep.port).map_or(0, |(_, w)| *w);
+        let width = ports
+            .iter()
+            .find(|(n, _)| *n == ep.port)
+            .map_or(0, |(_, w)| *w);
         let (start, end) = match ep.sel {
             None => (0, width),
             Some(s) if s.end <= width => (s.start, s.end),
@@ -367,7 +551,11 @@ fn entry_path(entry: usize) -> Vec<PathSeg> {
 }
 
 fn entry_id_path(entry: usize) -> Vec<PathSeg> {
-    vec![PathSeg::Key("blocks".into()), PathSeg::Index(entry), PathSeg::Key("id".into())]
+    vec![
+        PathSeg::Key("blocks".into()),
+        PathSeg::Index(entry),
+        PathSeg::Key("id".into()),
+    ]
 }
 
 fn local_id(b: &Inst, _sources: &Sources) -> String {
@@ -377,21 +565,58 @@ fn local_id(b: &Inst, _sources: &Sources) -> String {
 fn unconnected_virtual(sources: &Sources, s: &SubInst, inport: bool, port: usize) -> Diagnostic {
     if inport {
         let p = &s.inports[port];
-        Diagnostic::at(sources, s.file, &entry_id_path(s.entry), false, format!("input `{}.{}` is not connected", s.path, p.name))
-            .note(format!("subsystem `{}` declares inport `{}` with {} element{}", s.path, p.name, p.width, plural(p.width)))
+        Diagnostic::at(
+            sources,
+            s.file,
+            &entry_id_path(s.entry),
+            false,
+            format!("input `{}.{}` is not connected", s.path, p.name),
+        )
+        .note(format!(
+            "subsystem `{}` declares inport `{}` with {} element{}",
+            s.path,
+            p.name,
+            p.width,
+            plural(p.width)
+        ))
     } else {
         let p = &s.outports[port];
-        Diagnostic::at(sources, s.inner, &[PathSeg::Key("outports".into()), PathSeg::Key(p.name.clone())], true,
-            format!("outport `{}` is not driven inside the subsystem", p.name))
-            .help(format!("add a connection such as `block.y -> out.{}`", p.name))
+        Diagnostic::at(
+            sources,
+            s.inner,
+            &[
+                PathSeg::Key("outports".into()),
+                PathSeg::Key(p.name.clone()),
+            ],
+            true,
+            format!("outport `{}` is not driven inside the subsystem", p.name),
+        )
+        .help(format!(
+            "add a connection such as `block.y -> out.{}`",
+            p.name
+        ))
     }
 }
 
 fn sink_name(s: &Sink, blocks: &[Inst], subs: &[SubInst]) -> String {
     match *s {
-        Sink::In { block, port, .. } => format!("{}.{}", blocks[block].path, blocks[block].block.spec().inputs()[port].name),
-        Sink::Virt { sub, inport: true, port, .. } => format!("{}.{}", subs[sub].path, subs[sub].inports[port].name),
-        Sink::Virt { sub, inport: false, port, .. } => format!("out.{}", subs[sub].outports[port].name),
+        Sink::In { block, port, .. } => format!(
+            "{}.{}",
+            blocks[block].path,
+            blocks[block].block.spec().inputs()[port].name
+        ),
+        Sink::Virt {
+            sub,
+            inport: true,
+            port,
+            ..
+        } => format!("{}.{}", subs[sub].path, subs[sub].inports[port].name),
+        Sink::Virt {
+            sub,
+            inport: false,
+            port,
+            ..
+        } => format!("out.{}", subs[sub].outports[port].name),
     }
 }
 
@@ -412,7 +637,11 @@ fn ranges(v: &[usize]) -> String {
         while j + 1 < v.len() && v[j + 1] == v[j] + 1 {
             j += 1;
         }
-        out.push(if i == j { v[i].to_string() } else { format!("{}..{}", v[i], v[j] + 1) });
+        out.push(if i == j {
+            v[i].to_string()
+        } else {
+            format!("{}..{}", v[i], v[j] + 1)
+        });
         i = j + 1;
     }
     out.join(", ")

@@ -160,11 +160,21 @@ impl<'p> Simulator<'p> {
         let mut xc = vec![0.0; plan.n_xc];
         let mut xd = vec![0.0; plan.n_xd];
         for b in &plan.blocks {
-            b.block.initial_state(&mut xc[b.xc.clone()], &mut xd[b.xd.clone()]);
+            b.block
+                .initial_state(&mut xc[b.xc.clone()], &mut xd[b.xd.clone()]);
         }
-        let continuous = plan.schedule.iter().copied().filter(|&b| plan.blocks[b].rate == Rate::Continuous).collect();
-        let stateful = (0..plan.blocks.len()).filter(|&b| !plan.blocks[b].xc.is_empty()).collect();
-        let discrete = (0..plan.blocks.len()).filter(|&b| plan.blocks[b].rate != Rate::Continuous).collect();
+        let continuous = plan
+            .schedule
+            .iter()
+            .copied()
+            .filter(|&b| plan.blocks[b].rate == Rate::Continuous)
+            .collect();
+        let stateful = (0..plan.blocks.len())
+            .filter(|&b| !plan.blocks[b].xc.is_empty())
+            .collect();
+        let discrete = (0..plan.blocks.len())
+            .filter(|&b| plan.blocks[b].rate != Rate::Continuous)
+            .collect();
         let mut log_periods: Vec<u64> = plan.blocks.iter().filter_map(|b| b.log_every).collect();
         log_periods.sort_unstable();
         log_periods.dedup();
@@ -179,7 +189,13 @@ impl<'p> Simulator<'p> {
                 current: usize::MAX,
             },
             ws: Workspace::new(plan.n_xc),
-            ad: Adaptive { rtol: plan.sim.rtol, atol: plan.sim.atol, h: plan.sim.dt, accepted: 0, rejected: 0 },
+            ad: Adaptive {
+                rtol: plan.sim.rtol,
+                atol: plan.sim.atol,
+                h: plan.sim.dt,
+                accepted: 0,
+                rejected: 0,
+            },
             xc,
             step: 0,
             continuous,
@@ -211,7 +227,10 @@ impl<'p> Simulator<'p> {
             Ok(()) => None,
             Err(e) => Some(Status::Failed(SimError::Record(e.to_string()))),
         };
-        let RunOptions { mut progress, cancel } = opts;
+        let RunOptions {
+            mut progress,
+            cancel,
+        } = opts;
         while status.is_none() {
             let k = self.step;
             if k % 1024 == 0 {
@@ -234,8 +253,15 @@ impl<'p> Simulator<'p> {
                         .map(|s| s.to_string())
                         .or_else(|| payload.downcast_ref::<String>().cloned())
                         .unwrap_or_else(|| "unknown panic".into());
-                    let block = plan.blocks.get(self.buf.current).map_or(String::new(), |b| b.path.clone());
-                    status = Some(Status::Failed(SimError::Panic { block, message, t: self.time() }));
+                    let block = plan
+                        .blocks
+                        .get(self.buf.current)
+                        .map_or(String::new(), |b| b.path.clone());
+                    status = Some(Status::Failed(SimError::Panic {
+                        block,
+                        message,
+                        t: self.time(),
+                    }));
                 }
             }
         }
@@ -273,13 +299,19 @@ impl<'p> Simulator<'p> {
             };
             if let Some(hit) = hit {
                 self.buf.hits[b] = hit;
-                let cx = Context { t, step: k, hit, key: pb.key };
+                let cx = Context {
+                    t,
+                    step: k,
+                    hit,
+                    key: pb.key,
+                };
                 eval_outputs(plan, b, &cx, &self.xc, &mut self.buf);
             }
         }
         self.check_outputs(t)?;
         if self.log_periods.iter().any(|&e| k % e == 0) {
-            rec.record(plan, k, &self.buf.signals).map_err(|e| SimError::Record(e.to_string()))?;
+            rec.record(plan, k, &self.buf.signals)
+                .map_err(|e| SimError::Record(e.to_string()))?;
         }
         if k >= plan.stop_steps {
             return Ok(true);
@@ -311,10 +343,19 @@ impl<'p> Simulator<'p> {
             buf.current = b;
             let spec = pb.block.spec();
             buf.xd_next[pb.xd.clone()].copy_from_slice(&buf.xd[pb.xd.clone()]);
-            let x = State { xc: &self.xc[pb.xc.clone()], xd: &buf.xd[pb.xd.clone()] };
+            let x = State {
+                xc: &self.xc[pb.xc.clone()],
+                xd: &buf.xd[pb.xd.clone()],
+            };
             let u = Inputs::new(&buf.inputs[pb.inputs.clone()], spec.input_offsets());
-            let cx = Context { t, step: k, hit, key: pb.key };
-            pb.block.update(&cx, &x, &u, &mut buf.xd_next[pb.xd.clone()]);
+            let cx = Context {
+                t,
+                step: k,
+                hit,
+                key: pb.key,
+            };
+            pb.block
+                .update(&cx, &x, &u, &mut buf.xd_next[pb.xd.clone()]);
         }
         if any {
             // Commit together: every update above read the same snapshot of xd.
@@ -334,7 +375,11 @@ impl<'p> Simulator<'p> {
         let mut next = plan.stop_steps;
         for &b in &self.discrete {
             if let Rate::Discrete { period, offset } = plan.blocks[b].rate {
-                let n = if k + 1 <= offset { offset } else { offset + (k + 1 - offset).div_ceil(period) * period };
+                let n = if k < offset {
+                    offset
+                } else {
+                    offset + (k + 1 - offset).div_ceil(period) * period
+                };
                 next = next.min(n);
             }
         }
@@ -348,7 +393,15 @@ impl<'p> Simulator<'p> {
         let plan = self.plan;
         let dt = plan.sim.dt;
         let (t0, t1) = (k as f64 * dt, next as f64 * dt);
-        let Simulator { buf, xc, ws, ad, continuous, stateful, .. } = self;
+        let Simulator {
+            buf,
+            xc,
+            ws,
+            ad,
+            continuous,
+            stateful,
+            ..
+        } = self;
         let mut first = true;
         let mut f = |t: f64, x: &[f64], dx: &mut [f64]| {
             // The first evaluation is at (t_k, x_k), where step 1 already computed every
@@ -356,7 +409,12 @@ impl<'p> Simulator<'p> {
             if !(first && t == t0) {
                 for &b in continuous.iter() {
                     let pb = &plan.blocks[b];
-                    let cx = Context { t, step: k, hit: 0, key: pb.key };
+                    let cx = Context {
+                        t,
+                        step: k,
+                        hit: 0,
+                        key: pb.key,
+                    };
                     eval_outputs(plan, b, &cx, x, buf);
                 }
             }
@@ -366,9 +424,17 @@ impl<'p> Simulator<'p> {
                 gather(plan, b, buf);
                 buf.current = b;
                 let spec = pb.block.spec();
-                let st = State { xc: &x[pb.xc.clone()], xd: &buf.xd[pb.xd.clone()] };
+                let st = State {
+                    xc: &x[pb.xc.clone()],
+                    xd: &buf.xd[pb.xd.clone()],
+                };
                 let u = Inputs::new(&buf.inputs[pb.inputs.clone()], spec.input_offsets());
-                let cx = Context { t, step: k, hit: 0, key: pb.key };
+                let cx = Context {
+                    t,
+                    step: k,
+                    hit: 0,
+                    key: pb.key,
+                };
                 pb.block.derivatives(&cx, &st, &u, &mut dx[pb.xc.clone()]);
             }
         };
@@ -379,8 +445,16 @@ impl<'p> Simulator<'p> {
                 .map_err(|e| SimError::StepSizeUnderflow { t: e.t, h: e.h })?,
         }
         if let Some(i) = xc.iter().position(|v| !v.is_finite()) {
-            let b = plan.blocks.iter().find(|b| b.xc.contains(&i)).expect("every state has an owner");
-            return Err(SimError::NonFiniteState { block: b.path.clone(), index: i - b.xc.start, t: t0 });
+            let b = plan
+                .blocks
+                .iter()
+                .find(|b| b.xc.contains(&i))
+                .expect("every state has an owner");
+            return Err(SimError::NonFiniteState {
+                block: b.path.clone(),
+                index: i - b.xc.start,
+                t: t0,
+            });
         }
         Ok(())
     }
@@ -423,7 +497,10 @@ fn eval_outputs(plan: &Plan, b: usize, cx: &Context, xc: &[f64], buf: &mut Buffe
     gather(plan, b, buf);
     buf.current = b;
     let spec = pb.block.spec();
-    let x = State { xc: &xc[pb.xc.clone()], xd: &buf.xd[pb.xd.clone()] };
+    let x = State {
+        xc: &xc[pb.xc.clone()],
+        xd: &buf.xd[pb.xd.clone()],
+    };
     let u = Inputs::new(&buf.inputs[pb.inputs.clone()], spec.input_offsets());
     let mut y = Outputs::new(&mut buf.signals[pb.outputs.clone()], spec.output_offsets());
     pb.block.outputs(cx, &x, &u, &mut y);

@@ -11,13 +11,23 @@ pub struct Workspace {
 impl Workspace {
     /// Vectors for `n` states.
     pub fn new(n: usize) -> Self {
-        Workspace { k: std::array::from_fn(|_| vec![0.0; n]), tmp: vec![0.0; n], next: vec![0.0; n] }
+        Workspace {
+            k: std::array::from_fn(|_| vec![0.0; n]),
+            tmp: vec![0.0; n],
+            next: vec![0.0; n],
+        }
     }
 }
 
 /// Forward Euler: `x += h·f(t, x)`. `k1_ready` says `ws` already holds `f(t, x)` in its
 /// first vector (the run loop computes it while evaluating outputs).
-pub fn euler(f: &mut impl FnMut(f64, &[f64], &mut [f64]), t: f64, h: f64, x: &mut [f64], ws: &mut Workspace) {
+pub fn euler(
+    f: &mut impl FnMut(f64, &[f64], &mut [f64]),
+    t: f64,
+    h: f64,
+    x: &mut [f64],
+    ws: &mut Workspace,
+) {
     f(t, x, &mut ws.k[0]);
     for (xi, ki) in x.iter_mut().zip(&ws.k[0]) {
         *xi += h * ki;
@@ -25,7 +35,13 @@ pub fn euler(f: &mut impl FnMut(f64, &[f64], &mut [f64]), t: f64, h: f64, x: &mu
 }
 
 /// Classical Runge-Kutta 4.
-pub fn rk4(f: &mut impl FnMut(f64, &[f64], &mut [f64]), t: f64, h: f64, x: &mut [f64], ws: &mut Workspace) {
+pub fn rk4(
+    f: &mut impl FnMut(f64, &[f64], &mut [f64]),
+    t: f64,
+    h: f64,
+    x: &mut [f64],
+    ws: &mut Workspace,
+) {
     let n = x.len();
     let [k1, k2, k3, k4, ..] = &mut ws.k;
     let tmp = &mut ws.tmp;
@@ -55,9 +71,30 @@ const A: [[f64; 6]; 7] = [
     [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
     [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
     [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
-    [19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0, 0.0, 0.0],
-    [9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0, 0.0],
-    [35.0 / 384.0, 0.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
 ];
 const E: [f64; 7] = [
     71.0 / 57600.0,
@@ -93,6 +130,8 @@ pub struct StepUnderflow {
     pub h: f64,
 }
 
+// Index loops keep the Butcher tableau readable next to the paper's notation.
+#[allow(clippy::needless_range_loop)]
 /// Integrates `x` from `t0` to exactly `t1` with Dormand-Prince 5(4), as many steps as
 /// the error control needs; the last step is shortened to land on `t1`.
 pub fn dp45(
@@ -135,8 +174,16 @@ pub fn dp45(
             let sc = ad.atol + ad.rtol * x[i].abs().max(ws.next[i].abs());
             err2 += (h * e / sc).powi(2);
         }
-        let err = if n == 0 { 0.0 } else { (err2 / n as f64).sqrt() };
-        let factor = if err == 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) };
+        let err = if n == 0 {
+            0.0
+        } else {
+            (err2 / n as f64).sqrt()
+        };
+        let factor = if err == 0.0 {
+            5.0
+        } else {
+            (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
+        };
         if err <= 1.0 && err.is_finite() {
             x.copy_from_slice(&ws.next);
             t = if last { t1 } else { t + h };
@@ -147,7 +194,11 @@ pub fn dp45(
             }
         } else {
             ad.rejected += 1;
-            ad.h = h * if err.is_finite() { factor.min(1.0) } else { 0.2 };
+            ad.h = h * if err.is_finite() {
+                factor.min(1.0)
+            } else {
+                0.2
+            };
             if ad.h < 1e-14 * t.abs().max(1.0) {
                 return Err(StepUnderflow { t, h: ad.h });
             }
@@ -179,7 +230,10 @@ mod tests {
     fn rk4_converges_at_fourth_order() {
         let (e1, e2) = (rk4_error(0.1), rk4_error(0.05));
         let order = (e1 / e2).log2();
-        assert!((order - 4.0).abs() < 0.1, "observed order {order} (errors {e1:e}, {e2:e})");
+        assert!(
+            (order - 4.0).abs() < 0.1,
+            "observed order {order} (errors {e1:e}, {e2:e})"
+        );
     }
 
     #[test]
@@ -187,12 +241,22 @@ mod tests {
         for &tol in &[1e-4, 1e-7, 1e-10] {
             let mut x = [1.0, 0.0];
             let mut ws = Workspace::new(2);
-            let mut ad = Adaptive { rtol: tol, atol: tol, h: 0.1, accepted: 0, rejected: 0 };
+            let mut ad = Adaptive {
+                rtol: tol,
+                atol: tol,
+                h: 0.1,
+                accepted: 0,
+                rejected: 0,
+            };
             dp45(&mut oscillator, 0.0, 10.0, &mut x, &mut ws, &mut ad).unwrap();
             let err = (x[0] - 10f64.cos()).abs().max((x[1] + 10f64.sin()).abs());
             // Local error control: the global error over ~1.6 periods stays within a
             // small multiple of the tolerance.
-            assert!(err < 20.0 * tol, "tol {tol:e}: error {err:e} after {} steps", ad.accepted);
+            assert!(
+                err < 20.0 * tol,
+                "tol {tol:e}: error {err:e} after {} steps",
+                ad.accepted
+            );
         }
     }
 }
