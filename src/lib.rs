@@ -1,3 +1,5 @@
+#![doc = include_str!("../README.md")]
+//!
 //! ferrolink: block-diagram dataflow simulation.
 //!
 //! This facade re-exports the two library crates: [`blocks`] (the block contract, the

@@ -8,7 +8,7 @@ use serde_yaml::{Mapping, Value};
 use ferrolink_blocks::params::PathSeg;
 use ferrolink_blocks::SampleTime;
 
-use crate::diag::{did_you_mean, one_of, Diagnostic, Diagnostics};
+use crate::diag::{one_of, Diagnostic, Diagnostics};
 use crate::source::{FileId, Sources};
 use crate::spec::{
     BlockEntry, BlockLog, ConnEntry, Doc, Endpoint, LogSpec, PortDecl, Selection, SignalSelection,
@@ -796,14 +796,6 @@ fn show(v: &Value) -> String {
         Value::Mapping(_) => "a mapping".into(),
         Value::Tagged(_) => "a tagged value".into(),
     }
-}
-
-/// Suggestion helper re-exported for other passes.
-pub fn suggest_name<'a>(
-    name: &str,
-    candidates: impl IntoIterator<Item = &'a str>,
-) -> Option<&'a str> {
-    did_you_mean(name, candidates)
 }
 
 #[cfg(test)]

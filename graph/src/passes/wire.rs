@@ -344,7 +344,7 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
                     ))
                     .help(format!(
                         "add a connection such as `source.y -> {}.{}`",
-                        local_id(b, sources),
+                        local_id(b),
                         p.name
                     ));
                 errors.push(d);
@@ -558,8 +558,9 @@ fn entry_id_path(entry: usize) -> Vec<PathSeg> {
     ]
 }
 
-fn local_id(b: &Inst, _sources: &Sources) -> String {
-    b.path.rsplit('.').next().unwrap_or(&b.path).to_string()
+/// The id as written in its own file (`smc` for `roll.smc`).
+fn local_id(b: &Inst) -> &str {
+    b.path.rsplit('.').next().unwrap_or(&b.path)
 }
 
 fn unconnected_virtual(sources: &Sources, s: &SubInst, inport: bool, port: usize) -> Diagnostic {
