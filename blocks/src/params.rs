@@ -39,6 +39,10 @@ pub fn format_path(path: &[PathSeg]) -> String {
     s
 }
 
+/// The field name of errors made by [`ParamError::sample_time`]; no kind may have a
+/// parameter of this name.
+pub const SAMPLE_TIME_FIELD: &str = "sample_time";
+
 /// A parameter that failed to parse or validate. `field` is the path inside the block's
 /// `params` mapping (empty for the mapping itself), so the compiler can point at the line.
 #[derive(Debug, Clone, PartialEq)]
@@ -59,6 +63,15 @@ impl ParamError {
         };
         ParamError {
             field,
+            message: message.into(),
+        }
+    }
+
+    /// An error about the `sample_time` the diagram gave the block (not a parameter:
+    /// the compiler points at the entry's `sample_time` key).
+    pub fn sample_time(message: impl Into<String>) -> Self {
+        ParamError {
+            field: vec![PathSeg::Key(SAMPLE_TIME_FIELD.to_string())],
             message: message.into(),
         }
     }
@@ -166,6 +179,12 @@ pub fn parse<P: Params>(value: &serde_yaml::Value) -> Result<P, ParamError> {
             message: e.into_inner().to_string(),
         }
     })
+}
+
+/// Parses parameters and returns them with every default filled in.
+pub fn resolve<P: Params>(value: &serde_yaml::Value) -> Result<serde_yaml::Value, ParamError> {
+    let p = parse::<P>(value)?;
+    serde_yaml::to_value(&p).map_err(|e| ParamError::new("", e.to_string()))
 }
 
 /// Parses parameters and builds a boxed block: the `build` entry of a [`crate::KindInfo`].

@@ -114,6 +114,23 @@ impl Diagnostic {
         self
     }
 
+    /// Adds a `note:` line when `cond` holds.
+    pub fn note_if(self, cond: bool, text: impl Into<String>) -> Self {
+        if cond {
+            self.note(text)
+        } else {
+            self
+        }
+    }
+
+    /// Adds a `note:` line when there is one.
+    pub fn note_if_some(self, text: Option<String>) -> Self {
+        match text {
+            Some(t) => self.note(t),
+            None => self,
+        }
+    }
+
     /// Adds `help: did you mean ...?` when a candidate is close to `name`.
     pub fn suggest<'a>(self, name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Self {
         match did_you_mean(name, candidates) {

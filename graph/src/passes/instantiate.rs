@@ -6,13 +6,13 @@ use std::path::{Path, PathBuf};
 
 use serde_yaml::{Mapping, Value};
 
-use ferrolink_blocks::params::{format_path, PathSeg};
+use ferrolink_blocks::params::{format_path, PathSeg, SAMPLE_TIME_FIELD};
 use ferrolink_blocks::registry::{find_kind, kind_names};
 use ferrolink_blocks::{Block, BuildContext, KindInfo, SampleTime};
 
 use crate::diag::{one_of, Diagnostic, Diagnostics};
 use crate::overrides::{Override, Target};
-use crate::passes::parse::{self, serde_error, Role};
+use crate::passes::parse::{self, plain_types, serde_error, unknown_field, Role};
 use crate::source::{FileId, Sources};
 use crate::spec::{BlockLog, Doc, Endpoint, LogSpec, PortDecl, SimSpec};
 
@@ -329,8 +329,13 @@ impl Walker<'_> {
             let bpath = vec![key("blocks"), PathSeg::Index(entry.index)];
             let mut ppath = bpath.clone();
             ppath.push(key("params"));
+            let errors_before = self.errors.len();
             let mut params = self.substitute(&entry.params, vars, doc.file, &mut ppath.clone());
             let overridden = self.block_overrides(&path, &mut params);
+            if self.errors.len() > errors_before {
+                // An unresolved `$name` is already reported; building would only repeat it.
+                continue;
+            }
             if entry.kind == "subsystem" {
                 self.expand_subsystem(doc, entry, &path, params, &overridden, stack);
                 continue;
@@ -377,6 +382,17 @@ impl Walker<'_> {
                         log: entry.log,
                     });
                 }
+                Err(e) if e.field == [key(SAMPLE_TIME_FIELD)] => {
+                    let mut sp = bpath.clone();
+                    sp.push(key("sample_time"));
+                    self.errors.push(Diagnostic::at(
+                        &self.sources,
+                        doc.file,
+                        &sp,
+                        false,
+                        e.message,
+                    ));
+                }
                 Err(e) => {
                     let what = format!("parameter of `{}` (kind `{}`)", path, entry.kind);
                     let field = format_path(&e.field);
@@ -384,17 +400,33 @@ impl Walker<'_> {
                         .iter()
                         .find(|(p, _)| e.field.first() == Some(&key(p)))
                     {
-                        Some((_, arg)) => Diagnostic::on_command_line(
-                            arg,
-                            format!("{what} `{field}`: {}", e.message),
-                        ),
+                        Some((_, arg)) => match unknown_field(&e.message) {
+                            Some((name, expected)) => Diagnostic::on_command_line(
+                                arg,
+                                format!(
+                                    "`{}` (kind `{}`) has no parameter `{name}`",
+                                    path, entry.kind
+                                ),
+                            )
+                            .suggest(name, expected.iter().copied())
+                            .note(format!(
+                                "parameters of `{}`: {}",
+                                entry.kind,
+                                one_of(&expected)
+                            )),
+                            None => Diagnostic::on_command_line(
+                                arg,
+                                format!("{what} `{field}`: {}", plain_types(&e.message)),
+                            ),
+                        },
                         None => {
                             let mut fp = ppath.clone();
                             fp.extend(e.field.iter().cloned());
                             let mut d =
                                 serde_error(&self.sources, doc.file, &fp, &e.message, &what);
                             if !e.message.starts_with("unknown field") && !e.field.is_empty() {
-                                d.message = format!("{what} `{field}`: {}", e.message);
+                                d.message =
+                                    format!("{what} `{field}`: {}", plain_types(&e.message));
                             }
                             if let Some(PathSeg::Key(k)) = e.field.first() {
                                 if let Some(Value::String(s)) = entry.params.get(k.as_str()) {

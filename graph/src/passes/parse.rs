@@ -123,6 +123,31 @@ impl Ctx<'_> {
     }
 }
 
+/// Splits serde's "unknown field `x`, expected one of `a`, `b`" into the name and the
+/// expected names.
+pub fn unknown_field(msg: &str) -> Option<(&str, Vec<&str>)> {
+    let rest = msg.strip_prefix("unknown field `")?;
+    let name = rest.split('`').next().unwrap_or("");
+    let expected = rest
+        .split("expected")
+        .nth(1)
+        .unwrap_or("")
+        .split('`')
+        .skip(1)
+        .step_by(2)
+        .collect();
+    Some((name, expected))
+}
+
+/// Says serde's Rust type names the way a YAML author thinks of them.
+pub fn plain_types(msg: &str) -> String {
+    msg.replace("expected usize", "expected a whole number >= 0")
+        .replace("expected u64", "expected a whole number >= 0")
+        .replace("expected u32", "expected a whole number >= 0")
+        .replace("expected f64", "expected a number")
+        .replace("expected a sequence", "expected a list")
+}
+
 /// Turns a serde message into a located diagnostic, with a did-you-mean for unknown
 /// fields (serde lists the expected names in backticks).
 pub fn serde_error(
@@ -132,16 +157,7 @@ pub fn serde_error(
     msg: &str,
     what: &str,
 ) -> Diagnostic {
-    if let Some(rest) = msg.strip_prefix("unknown field `") {
-        let name = rest.split('`').next().unwrap_or("");
-        let expected: Vec<&str> = rest
-            .split("expected")
-            .nth(1)
-            .unwrap_or("")
-            .split('`')
-            .skip(1)
-            .step_by(2)
-            .collect();
+    if let Some((name, expected)) = unknown_field(msg) {
         return Diagnostic::at(
             sources,
             file,
@@ -152,7 +168,13 @@ pub fn serde_error(
         .suggest(name, expected.iter().copied())
         .note(format!("valid keys: {}", one_of(&expected)));
     }
-    Diagnostic::at(sources, file, path, false, format!("{what}: {msg}"))
+    Diagnostic::at(
+        sources,
+        file,
+        path,
+        false,
+        format!("{what}: {}", plain_types(msg)),
+    )
 }
 
 /// Parses file `file` of `sources` in the given role.
@@ -177,7 +199,13 @@ pub fn parse(sources: &Sources, file: FileId, role: Role) -> Result<Doc, Diagnos
                 pos,
                 format!("YAML syntax error: {msg}"),
             )
-            .note("YAML merge keys (`<<:`) are not supported; aliases (`*name`) are")
+            .note_if(
+                text.contains("<<"),
+                "YAML merge keys (`<<:`) are not supported; aliases (`*name`) are",
+            )
+            .note_if_some(unclosed_bracket(text, pos.line).map(|(l, c, ch)| {
+                format!("the `{ch}` opened on line {l}, column {c} is not closed")
+            }))
             .into());
         }
     };
@@ -777,6 +805,29 @@ fn parse_log(cx: &mut Ctx, v: Option<&Value>) -> LogSpec {
         }
     }
     log
+}
+
+/// The innermost `{` or `[` still open at the end of line `upto` (line, col, char),
+/// skipping quoted text and comments: where a flow collection was left unclosed.
+fn unclosed_bracket(text: &str, upto: usize) -> Option<(usize, usize, char)> {
+    let mut stack = Vec::new();
+    for (ln, line) in text.lines().enumerate().take(upto) {
+        let mut quote: Option<char> = None;
+        for (col, c) in line.chars().enumerate() {
+            match (quote, c) {
+                (Some(q), c) if c == q => quote = None,
+                (Some(_), _) => {}
+                (None, '"' | '\'') => quote = Some(c),
+                (None, '#') => break,
+                (None, '{' | '[') => stack.push((ln + 1, col + 1, c)),
+                (None, '}' | ']') => {
+                    stack.pop();
+                }
+                _ => {}
+            }
+        }
+    }
+    stack.pop()
 }
 
 /// Letters, digits and `_`, not starting with a digit.

@@ -160,6 +160,9 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
     };
 
     let mut drivers_of: HashMap<Sink, Vec<(Src, WireOrigin)>> = HashMap::new();
+    // Blocks a failed wire was meant to drive: the wire is reported, so their inputs are
+    // not reported as unconnected too (the typo may have been in the port name).
+    let mut failed_dsts: std::collections::HashSet<String> = std::collections::HashSet::new();
     for w in &wires {
         let origin = WireOrigin {
             file: w.file,
@@ -180,6 +183,7 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
             (s, d) => {
                 errors.extend(s.err());
                 errors.extend(d.err());
+                failed_dsts.insert(format!("{}{}", w.scope, w.dst.block));
                 continue;
             }
         };
@@ -189,6 +193,7 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
                 format!("width mismatch: `{}` has {ns} element{} but `{}` has {nd}", w.src, plural(ns), w.dst))
                 .help("select elements with `block.port[i]`, `[a..b]` (b excluded) or `[a..=b]`, or use a mux/demux block");
             errors.push(d);
+            failed_dsts.insert(format!("{}{}", w.scope, w.dst.block));
             continue;
         }
         for k in 0..ns {
@@ -308,7 +313,15 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
                                     break None;
                                 }
                                 None => {
-                                    if missing_virtual.insert((sub, inport, port)) {
+                                    // Inside the subsystem its outports are `out.*`.
+                                    let name = if inport {
+                                        subs[sub].path.clone()
+                                    } else {
+                                        format!("{}.out", subs[sub].path)
+                                    };
+                                    if missing_virtual.insert((sub, inport, port))
+                                        && !failed_dsts.contains(&name)
+                                    {
                                         errors.push(unconnected_virtual(
                                             sources, &subs[sub], inport, port,
                                         ));
@@ -323,7 +336,7 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
                     drivers[bi][pi].push(d);
                 }
             }
-            if !unconnected.is_empty() {
+            if !unconnected.is_empty() && !failed_dsts.contains(&b.path) {
                 let which = if unconnected.len() == p.width {
                     format!("input `{}.{}` is not connected", b.path, p.name)
                 } else {

@@ -15,13 +15,10 @@ pub(crate) const KINDS: &[KindInfo] = &[unit_delay::KIND, zero_order_hold::KIND]
 pub(crate) fn discrete_only(cx: &BuildContext, kind: &str) -> Result<SampleTime, ParamError> {
     match cx.sample_time {
         None => Ok(SampleTime::BaseRate),
-        Some(SampleTime::Continuous) => Err(ParamError::new(
-            "",
-            format!(
-                "`{kind}` is a discrete block and cannot have a continuous sample_time; give \
+        Some(SampleTime::Continuous) => Err(ParamError::sample_time(format!(
+            "`{kind}` is a discrete block and cannot have a continuous sample_time; give \
                  a period, or omit `sample_time` to run at the base step dt"
-            ),
-        )),
+        ))),
         Some(st) => Ok(st),
     }
 }

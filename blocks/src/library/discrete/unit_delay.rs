@@ -166,7 +166,7 @@ mod tests {
             ..BuildContext::default()
         };
         let e = Harness::of_kind_with("unit_delay", "", &cx).err().unwrap();
-        assert!(e.field.is_empty());
+        assert_eq!(e.field, vec![PathSeg::Key("sample_time".into())]);
         assert!(e.message.contains("discrete"), "{}", e.message);
     }
 }

@@ -126,7 +126,7 @@ mod tests {
         let e = Harness::of_kind_with("zero_order_hold", "", &cx)
             .err()
             .unwrap();
-        assert!(e.field.is_empty());
+        assert_eq!(e.field, vec![PathSeg::Key("sample_time".into())]);
         assert!(e.message.contains("discrete"), "{}", e.message);
     }
 }

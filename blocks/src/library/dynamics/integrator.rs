@@ -170,7 +170,7 @@ mod tests {
             ..BuildContext::default()
         };
         let e = Harness::of_kind_with("integrator", "", &cx).err().unwrap();
-        assert!(e.field.is_empty());
+        assert_eq!(e.field, vec![PathSeg::Key("sample_time".into())]);
         assert!(e.message.contains("continuous state"), "{}", e.message);
         let cx = BuildContext {
             sample_time: Some(SampleTime::Continuous),

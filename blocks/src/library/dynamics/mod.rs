@@ -24,13 +24,10 @@ pub(crate) const KINDS: &[KindInfo] = &[
 /// integrated by the solver but its outputs held between hits, which means nothing).
 pub(crate) fn continuous_only(cx: &BuildContext, kind: &str) -> Result<SampleTime, ParamError> {
     match cx.sample_time {
-        Some(st) if st.is_discrete() => Err(ParamError::new(
-            "",
-            format!(
-                "`{kind}` has continuous state and cannot be given a discrete sample_time \
+        Some(st) if st.is_discrete() => Err(ParamError::sample_time(format!(
+            "`{kind}` has continuous state and cannot be given a discrete sample_time \
                  (got {st}); remove `sample_time` from this block"
-            ),
-        )),
+        ))),
         _ => Ok(SampleTime::Continuous),
     }
 }

@@ -312,7 +312,7 @@ mod tests {
             ..BuildContext::default()
         };
         let e = Harness::of_kind_with("state_space", "", &cx).err().unwrap();
-        assert!(e.field.is_empty());
+        assert_eq!(e.field, vec![PathSeg::Key("sample_time".into())]);
         assert!(e.message.contains("continuous state"), "{}", e.message);
     }
 }

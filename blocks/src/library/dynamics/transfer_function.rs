@@ -256,7 +256,7 @@ mod tests {
         let e = Harness::of_kind_with("transfer_function", "", &cx)
             .err()
             .unwrap();
-        assert!(e.field.is_empty());
+        assert_eq!(e.field, vec![PathSeg::Key("sample_time".into())]);
         assert!(e.message.contains("continuous state"), "{}", e.message);
     }
 }

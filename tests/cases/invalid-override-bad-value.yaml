@@ -1,0 +1,19 @@
+# An override with a value the block rejects: the error points at the argument.
+# set: lag.tau=-2
+# expect: --set lag.tau=-2 `tau`: must be a finite number > 0, got -2
+version: 1
+sim: { dt: 0.001, stop: 1 }
+params:
+  kp: 2.0
+blocks:
+  - id: c
+    kind: constant
+  - id: g
+    kind: gain
+    params: { k: $kp }
+  - id: lag
+    kind: first_order_lag
+    params: { tau: 0.5 }
+connections:
+  - c.y -> g.u
+  - g.y -> lag.u

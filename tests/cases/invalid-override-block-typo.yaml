@@ -1,0 +1,20 @@
+# An override of a misspelt block: did-you-mean.
+# set: lagg.tau=2
+# expect: --set lagg.tau=2 the diagram has no block `lagg`
+# expect-note: did you mean `lag`?
+version: 1
+sim: { dt: 0.001, stop: 1 }
+params:
+  kp: 2.0
+blocks:
+  - id: c
+    kind: constant
+  - id: g
+    kind: gain
+    params: { k: $kp }
+  - id: lag
+    kind: first_order_lag
+    params: { tau: 0.5 }
+connections:
+  - c.y -> g.u
+  - g.y -> lag.u

@@ -1,0 +1,13 @@
+# A sample period of 1.5 steps.
+# expect: 11:18 sample period 0.0015 s of `z` is not an integer multiple of dt = 0.001 s
+# expect-note: use 0.001 s or 0.002 s
+version: 1
+sim: { dt: 0.001, stop: 1 }
+blocks:
+  - id: c
+    kind: constant
+  - id: z
+    kind: unit_delay
+    sample_time: 0.0015
+connections:
+  - c.y -> z.u

@@ -1,0 +1,15 @@
+# A subsystem file whose outport is never driven inside it.
+# expect: subsystems/undriven.yaml:4:13 outport `y` is not driven inside the subsystem
+version: 1
+sim: { dt: 0.001, stop: 1 }
+blocks:
+  - id: c
+    kind: constant
+  - id: sub
+    kind: subsystem
+    file: subsystems/undriven.yaml
+  - id: g
+    kind: gain
+connections:
+  - c.y -> sub.u
+  - sub.y -> g.u
