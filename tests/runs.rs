@@ -75,13 +75,9 @@ connections:
     let (_, rec) = run(&p);
     let s = series(&p, &rec, "s.y");
     let g = series(&p, &rec, "g.y");
-    for k in 0..s.len() {
+    for (k, &(_, gk)) in g.iter().enumerate() {
         let hit = k / 10 * 10;
-        assert_eq!(
-            g[k].1,
-            2.0 * s[hit].1,
-            "step {k} holds the value of step {hit}"
-        );
+        assert_eq!(gk, 2.0 * s[hit].1, "step {k} holds the value of step {hit}");
     }
 }
 

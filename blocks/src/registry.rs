@@ -21,6 +21,9 @@ pub struct KindInfo {
     pub params: fn() -> Vec<ParamDoc>,
     /// Parses the YAML `params` and builds the block.
     pub build: BuildFn,
+    /// Parses the YAML `params` and returns them complete, every default filled in (for
+    /// the run record).
+    pub resolve: fn(&serde_yaml::Value) -> Result<serde_yaml::Value, ParamError>,
 }
 
 impl std::fmt::Debug for KindInfo {
@@ -39,6 +42,7 @@ impl KindInfo {
             doc,
             params: <B::Params as Params>::docs,
             build: params::build::<B>,
+            resolve: params::resolve::<B::Params>,
         }
     }
 

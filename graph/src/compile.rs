@@ -56,8 +56,19 @@ pub fn compile_file_as(
     overrides: &[Override],
     role: Role,
 ) -> Result<(Plan, Doc), CompileError> {
+    compile_file_shown_as(path, &path.display().to_string(), overrides, role)
+}
+
+/// Like [`compile_file_as`], with the name the file is shown (and logged) under given
+/// explicitly: a rerun compiles a copy in a temporary folder under its original name.
+pub fn compile_file_shown_as(
+    path: &Path,
+    display: &str,
+    overrides: &[Override],
+    role: Role,
+) -> Result<(Plan, Doc), CompileError> {
     let mut sources = Sources::new();
-    let display = path.display().to_string();
+    let display = display.to_string();
     let text = match std::fs::read_to_string(path) {
         Ok(t) => t,
         Err(e) => {

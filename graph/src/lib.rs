@@ -14,6 +14,7 @@
 pub mod compile;
 pub mod diag;
 pub mod locate;
+pub mod mcap_log;
 pub mod overrides;
 pub mod passes;
 pub mod recorder;

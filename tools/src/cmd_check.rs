@@ -36,7 +36,10 @@ fn print_schedule(plan: &Plan) {
         plan.sim.dt, plan.sim.stop, plan.stop_steps, plan.sim.solver
     );
     println!("  schedule (outputs are evaluated in this order):");
-    println!("  {:>4}  {:<28} {:<20} {:<22} {:>4} {:>4}", "#", "block", "kind", "rate", "xc", "xd");
+    println!(
+        "  {:>4}  {:<28} {:<20} {:<22} {:>4} {:>4}",
+        "#", "block", "kind", "rate", "xc", "xd"
+    );
     for (i, &b) in plan.schedule.iter().enumerate() {
         let pb = &plan.blocks[b];
         let rate = match pb.rate {
@@ -44,7 +47,15 @@ fn print_schedule(plan: &Plan) {
             Rate::Discrete { period, offset: 0 } => format!("every {period} steps"),
             Rate::Discrete { period, offset } => format!("every {period} steps +{offset}"),
         };
-        println!("  {:>4}  {:<28} {:<20} {:<22} {:>4} {:>4}", i + 1, pb.path, pb.kind, rate, pb.xc.len(), pb.xd.len());
+        println!(
+            "  {:>4}  {:<28} {:<20} {:<22} {:>4} {:>4}",
+            i + 1,
+            pb.path,
+            pb.kind,
+            rate,
+            pb.xc.len(),
+            pb.xd.len()
+        );
     }
     let unscheduled: Vec<&str> = plan
         .blocks
@@ -54,6 +65,9 @@ fn print_schedule(plan: &Plan) {
         .map(|(_, pb)| pb.path.as_str())
         .collect();
     if !unscheduled.is_empty() {
-        println!("  blocks without outputs (no output evaluation): {}", unscheduled.join(", "));
+        println!(
+            "  blocks without outputs (no output evaluation): {}",
+            unscheduled.join(", ")
+        );
     }
 }

@@ -3,7 +3,11 @@
 use std::path::Path;
 use std::time::Instant;
 
-use ferrolink_graph::recorder::NullRecorder;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use ferrolink_graph::mcap_log::{McapRecorder, RunInfo};
+use ferrolink_graph::recorder::{NullRecorder, Recorder};
 use ferrolink_graph::{RunOptions, Simulator, Status};
 
 use crate::progress::Progress;
@@ -11,10 +15,23 @@ use crate::progress::Progress;
 /// How many final values the summary prints before eliding the rest.
 const MAX_FINAL_LINES: usize = 40;
 
-/// Runs `file`.
-pub fn run(file: &Path, mut set: Vec<String>, stop: Option<f64>, quiet: bool) -> u8 {
+/// Runs `file`, logging to `out` when given.
+pub fn run(
+    file: &Path,
+    mut set: Vec<String>,
+    stop: Option<f64>,
+    out: Option<&Path>,
+    quiet: bool,
+) -> u8 {
     if let Some(s) = stop {
         set.push(format!("sim.stop={s}"));
+    }
+    // Ctrl-C stops the run at the next check (every 1024 steps); the log is finished
+    // and says why it stopped.
+    let cancel = Arc::new(AtomicBool::new(false));
+    {
+        let cancel = cancel.clone();
+        let _ = ctrlc::set_handler(move || cancel.store(true, Ordering::Relaxed));
     }
     let plan = match crate::compile(file, &set) {
         Ok(p) => p,
@@ -24,7 +41,28 @@ pub fn run(file: &Path, mut set: Vec<String>, stop: Option<f64>, quiet: bool) ->
     let mut progress = Progress::new(quiet);
     let mut report = |k, n| progress.update(k, n);
     let started = Instant::now();
-    let outcome = sim.run(&mut NullRecorder, RunOptions { progress: Some(&mut report), cancel: None });
+    let mut mcap = out.map(|p| {
+        McapRecorder::new(
+            p,
+            RunInfo {
+                command_line: crate::command_line(),
+                overrides: set.clone(),
+                tool: crate::tool_name(),
+            },
+        )
+    });
+    let mut null = NullRecorder;
+    let rec: &mut dyn Recorder = match mcap.as_mut() {
+        Some(m) => m,
+        None => &mut null,
+    };
+    let outcome = sim.run(
+        rec,
+        RunOptions {
+            progress: Some(&mut report),
+            cancel: Some(&cancel),
+        },
+    );
     let wall = started.elapsed().as_secs_f64();
     progress.finish();
     match &outcome.status {
@@ -39,12 +77,23 @@ pub fn run(file: &Path, mut set: Vec<String>, stop: Option<f64>, quiet: bool) ->
                     outcome.t / wall.max(1e-9),
                     plan.sim.solver
                 );
+                if let (Some(p), Some(st)) = (out, mcap.as_ref().and_then(McapRecorder::stats)) {
+                    println!(
+                        "log: {} ({} messages, {:.1} MB)",
+                        p.display(),
+                        st.messages,
+                        st.bytes as f64 / 1e6
+                    );
+                }
                 print_final_values(&plan, sim.signals());
             }
             crate::OK
         }
         Status::Failed(e) => {
             eprintln!("{}: error: simulation failed: {e}", file.display());
+            if let Some(p) = out {
+                eprintln!("the log up to the failure is in {}", p.display());
+            }
             crate::SIM_FAILED
         }
         Status::Cancelled => {
@@ -60,8 +109,18 @@ fn print_final_values(plan: &ferrolink_graph::Plan, signals: &[f64]) {
         for (p, port) in pb.block.spec().outputs().iter().enumerate() {
             let v = &signals[plan.output_range(b, p)];
             let shown: Vec<String> = v.iter().take(6).map(|x| format!("{x:.6}")).collect();
-            let more = if v.len() > 6 { format!(", ... ({} elements)", v.len()) } else { String::new() };
-            lines.push(format!("  {}.{} = [{}{}]", pb.path, port.name, shown.join(", "), more));
+            let more = if v.len() > 6 {
+                format!(", ... ({} elements)", v.len())
+            } else {
+                String::new()
+            };
+            lines.push(format!(
+                "  {}.{} = [{}{}]",
+                pb.path,
+                port.name,
+                shown.join(", "),
+                more
+            ));
         }
     }
     println!("final values:");

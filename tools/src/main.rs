@@ -4,10 +4,14 @@
 
 mod cmd_blocks;
 mod cmd_check;
+mod cmd_export;
 mod cmd_graph;
+mod cmd_inspect;
+mod cmd_rerun;
 mod cmd_run;
 mod cmd_test;
 mod progress;
+mod test_expect;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -35,9 +39,34 @@ enum Command {
         /// Stop time in seconds (same as `--set sim.stop=S`).
         #[arg(long, value_name = "S")]
         stop: Option<f64>,
+        /// Write the log to this MCAP file (every logged signal, as the diagram's `log`
+        /// section says).
+        #[arg(long, short, value_name = "FILE.mcap")]
+        out: Option<PathBuf>,
         /// Print nothing but errors.
         #[arg(long, short)]
         quiet: bool,
+    },
+    /// Summarise an MCAP log: channels, counts, time range, run metadata.
+    Inspect {
+        /// The log.
+        file: PathBuf,
+    },
+    /// Export an MCAP log as one CSV file per channel.
+    Export {
+        /// The log.
+        file: PathBuf,
+        /// The folder to write the CSV files to.
+        #[arg(long, value_name = "DIR")]
+        csv: PathBuf,
+    },
+    /// Rebuild a run from its log's attachments, run it again, and compare the logs.
+    Rerun {
+        /// The log of the original run.
+        file: PathBuf,
+        /// Keep the new log here (default: a temporary file, removed afterwards).
+        #[arg(long, short, value_name = "FILE.mcap")]
+        out: Option<PathBuf>,
     },
     /// Compile diagrams without running them.
     Check {
@@ -78,8 +107,21 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let code = match cli.command {
-        Command::Run { file, set, stop, quiet } => cmd_run::run(&file, set, stop, quiet),
-        Command::Check { files, set, verbose } => cmd_check::check(&files, &set, verbose),
+        Command::Run {
+            file,
+            set,
+            stop,
+            out,
+            quiet,
+        } => cmd_run::run(&file, set, stop, out.as_deref(), quiet),
+        Command::Inspect { file } => cmd_inspect::inspect(&file),
+        Command::Export { file, csv } => cmd_export::export(&file, &csv),
+        Command::Rerun { file, out } => cmd_rerun::rerun(&file, out.as_deref()),
+        Command::Check {
+            files,
+            set,
+            verbose,
+        } => cmd_check::check(&files, &set, verbose),
         Command::Graph { file, format, set } => cmd_graph::graph(&file, format, &set),
         Command::Blocks { kind } => cmd_blocks::blocks(kind.as_deref()),
         Command::Test { cases } => cmd_test::test(&cases),
@@ -93,6 +135,28 @@ pub const OK: u8 = 0;
 pub const SIM_FAILED: u8 = 1;
 /// Exit code: the diagram (or the command line) has an error.
 pub const DIAGRAM_ERROR: u8 = 2;
+
+/// `ferrolink <version>`, as recorded in logs.
+pub fn tool_name() -> String {
+    format!("ferrolink {}", env!("CARGO_PKG_VERSION"))
+}
+
+/// The command line as typed, with arguments quoted where a shell would need it.
+pub fn command_line() -> String {
+    std::env::args()
+        .map(|a| {
+            if !a.is_empty()
+                && a.chars()
+                    .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+".contains(c))
+            {
+                a
+            } else {
+                format!("'{}'", a.replace('\'', "'\\''"))
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
 
 /// Compiles `file` with `--set` arguments, printing errors to stderr.
 pub fn compile(file: &std::path::Path, set: &[String]) -> Result<ferrolink_graph::Plan, u8> {

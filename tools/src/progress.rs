@@ -15,7 +15,11 @@ pub struct Progress {
 impl Progress {
     /// A progress reporter; silent when `quiet` or when stderr is not a terminal.
     pub fn new(quiet: bool) -> Self {
-        Progress { start: Instant::now(), bar: None, enabled: !quiet && std::io::stderr().is_terminal() }
+        Progress {
+            start: Instant::now(),
+            bar: None,
+            enabled: !quiet && std::io::stderr().is_terminal(),
+        }
     }
 
     /// Reports `step` of `total`.
@@ -26,9 +30,11 @@ impl Progress {
         if self.bar.is_none() && self.start.elapsed() > Duration::from_secs(1) {
             let bar = ProgressBar::new(total);
             bar.set_style(
-                ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} steps, eta {eta}")
-                    .unwrap_or_else(|_| ProgressStyle::default_bar())
-                    .progress_chars("=> "),
+                ProgressStyle::with_template(
+                    "{elapsed_precise} [{bar:40}] {pos}/{len} steps, eta {eta}",
+                )
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> "),
             );
             self.bar = Some(bar);
         }

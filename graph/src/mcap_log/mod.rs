@@ -1,0 +1,231 @@
+//! MCAP logging: every logged block as a CDR channel with a ros2msg schema generated
+//! from its ports, written by a thread of its own, so encoding overlaps the simulation.
+//!
+//! - one channel per block, one field per port (float64, or float64[N]);
+//! - `log_time = publish_time = k·dt` in integer nanoseconds from the step counter;
+//! - attachments: every source file as loaded, and the resolved parameters;
+//! - metadata `run` (seed, dt, stop, solver, tool, diagram hash, command line) at the
+//!   start and `run_end` (status, reason, step, time) at the end, also after a failure;
+//! - the simulation thread copies floats into preallocated batches and hands them over a
+//!   bounded channel (backpressure, bounded memory); nothing allocates per step;
+//! - the same plan and seed give a byte-identical file (no wall-clock anywhere,
+//!   single-threaded zstd).
+
+pub mod layout;
+pub mod read;
+pub mod run_record;
+pub mod writer;
+
+use std::collections::BTreeMap;
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+
+use crossbeam::channel::{bounded, Receiver, Sender};
+
+use crate::passes::plan::Plan;
+use crate::recorder::{RecordError, Recorder};
+use crate::sim::{Outcome, Status};
+use layout::{channel_plans, ChannelPlan};
+pub use run_record::RunInfo;
+use writer::{run_writer, Batch, ToWriter, WriteStats};
+
+/// Batches in flight between the threads: bounds the memory of any run.
+const POOL: usize = 4;
+/// Float values per batch (about 512 KiB).
+const BATCH_VALUES: usize = 65_536;
+
+/// A [`Recorder`] writing an MCAP file.
+pub struct McapRecorder {
+    path: PathBuf,
+    info: RunInfo,
+    running: Option<Running>,
+    stats: Option<WriteStats>,
+}
+
+struct Running {
+    layout: Arc<Vec<(ChannelPlan, u16)>>,
+    tx: Sender<ToWriter>,
+    free: Receiver<Batch>,
+    current: Batch,
+    steps_per_batch: usize,
+    error: Arc<Mutex<Option<String>>>,
+    handle: JoinHandle<Result<WriteStats, String>>,
+}
+
+impl McapRecorder {
+    /// A recorder that will create `path` when the run begins.
+    pub fn new(path: &Path, info: RunInfo) -> Self {
+        McapRecorder {
+            path: path.to_path_buf(),
+            info,
+            running: None,
+            stats: None,
+        }
+    }
+
+    /// Messages and bytes written, once the run has ended.
+    pub fn stats(&self) -> Option<WriteStats> {
+        self.stats
+    }
+
+    fn send_current(r: &mut Running) -> Result<(), RecordError> {
+        let next = r.free.recv().map_err(|_| "the log writer thread stopped")?;
+        let full = std::mem::replace(&mut r.current, next);
+        r.tx.send(ToWriter::Batch(full))
+            .map_err(|_| "the log writer thread stopped")?;
+        Ok(())
+    }
+}
+
+/// The writer with schemas, channels, attachments and the `run` record written, and
+/// the channel ids of the layout.
+type Opened = (mcap::Writer<BufWriter<File>>, Vec<(ChannelPlan, u16)>);
+
+fn open_writer(path: &Path, plan: &Plan, info: &RunInfo) -> Result<Opened, RecordError> {
+    let file = File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+    let options = mcap::WriteOptions::new()
+        .compression(Some(mcap::Compression::Zstd))
+        // Single-threaded zstd: measured faster here, and deterministic.
+        .compression_threads(0)
+        .library(info.tool.clone());
+    let mut w = options.create(BufWriter::with_capacity(1 << 20, file))?;
+    let mut layout = Vec::new();
+    let mut schema_ids: BTreeMap<String, u16> = BTreeMap::new();
+    for ch in channel_plans(plan) {
+        let sid = match schema_ids.get(&ch.schema_name) {
+            Some(&id) => id,
+            None => {
+                let id = w.add_schema(&ch.schema_name, "ros2msg", ch.schema_text.as_bytes())?;
+                schema_ids.insert(ch.schema_name.clone(), id);
+                id
+            }
+        };
+        let cid = w.add_channel(sid, &ch.topic, "cdr", &ch.metadata)?;
+        layout.push((ch, cid));
+    }
+    for f in plan.sources.files() {
+        w.attach(&mcap::Attachment {
+            log_time: 0,
+            create_time: 0,
+            name: format!("{}{}", run_record::SOURCE_PREFIX, f.display),
+            media_type: "application/yaml".into(),
+            data: std::borrow::Cow::Borrowed(f.text.as_bytes()),
+        })?;
+    }
+    w.attach(&mcap::Attachment {
+        log_time: 0,
+        create_time: 0,
+        name: run_record::RESOLVED_PARAMS.into(),
+        media_type: "application/yaml".into(),
+        data: std::borrow::Cow::Owned(run_record::resolved_params(plan).into_bytes()),
+    })?;
+    w.write_metadata(&mcap::records::Metadata {
+        name: "run".into(),
+        metadata: run_record::run_metadata(plan, info),
+    })?;
+    Ok((w, layout))
+}
+
+impl Recorder for McapRecorder {
+    fn begin(&mut self, plan: &Plan) -> Result<(), RecordError> {
+        let (writer, layout) = open_writer(&self.path, plan, &self.info)?;
+        let per_step: usize = layout
+            .iter()
+            .map(|(c, _)| c.n_values())
+            .sum::<usize>()
+            .max(1);
+        let steps_per_batch = (BATCH_VALUES / per_step).max(1);
+        let (tx, rx) = bounded::<ToWriter>(POOL);
+        let (free_tx, free) = bounded::<Batch>(POOL + 1);
+        let new_batch = || Batch {
+            steps: Vec::with_capacity(steps_per_batch),
+            values: Vec::with_capacity(steps_per_batch * per_step),
+        };
+        for _ in 0..POOL {
+            free_tx.send(new_batch()).map_err(|_| "pool")?;
+        }
+        let layout = Arc::new(layout);
+        let error = Arc::new(Mutex::new(None));
+        let dt_ns = (plan.sim.dt * 1e9).round() as u64;
+        let handle = {
+            let (layout, error) = (layout.clone(), error.clone());
+            std::thread::Builder::new()
+                .name("mcap-writer".into())
+                .spawn(move || run_writer(writer, layout, dt_ns, rx, free_tx, error))?
+        };
+        self.running = Some(Running {
+            layout,
+            tx,
+            free,
+            current: new_batch(),
+            steps_per_batch,
+            error,
+            handle,
+        });
+        Ok(())
+    }
+
+    fn record(&mut self, _plan: &Plan, step: u64, signals: &[f64]) -> Result<(), RecordError> {
+        let Some(r) = self.running.as_mut() else {
+            return Err("the log was not started".into());
+        };
+        if let Some(e) = r.error.lock().unwrap_or_else(|p| p.into_inner()).clone() {
+            return Err(e.into());
+        }
+        let mut any = false;
+        for (ch, _) in r.layout.iter() {
+            if step % ch.every == 0 {
+                any = true;
+                for f in &ch.fields {
+                    r.current
+                        .values
+                        .extend_from_slice(&signals[f.signals.clone()]);
+                }
+            }
+        }
+        if any {
+            r.current.steps.push(step);
+            if r.current.steps.len() >= r.steps_per_batch {
+                Self::send_current(r)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn end(&mut self, plan: &Plan, outcome: &Outcome) -> Result<(), RecordError> {
+        let Some(r) = self.running.take() else {
+            return Ok(());
+        };
+        let (status, reason) = match &outcome.status {
+            Status::Completed => ("completed", String::new()),
+            Status::Failed(e) => ("failed", e.to_string()),
+            Status::Cancelled => ("cancelled", "cancelled by the user".to_string()),
+        };
+        let mut meta = BTreeMap::new();
+        meta.insert("status".to_string(), status.to_string());
+        meta.insert("reason".to_string(), reason);
+        meta.insert("step".to_string(), outcome.step.to_string());
+        meta.insert(
+            "t".to_string(),
+            (outcome.step as f64 * plan.sim.dt).to_string(),
+        );
+        let Running {
+            tx,
+            current,
+            handle,
+            ..
+        } = r;
+        // A dead writer thread reports its error through `join` below.
+        let _ = tx.send(ToWriter::Batch(current));
+        let _ = tx.send(ToWriter::End(meta));
+        drop(tx);
+        let result = handle
+            .join()
+            .map_err(|_| "the log writer thread panicked")?;
+        self.stats = Some(result?);
+        Ok(())
+    }
+}

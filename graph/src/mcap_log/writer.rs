@@ -1,0 +1,125 @@
+//! The writer thread: owns the MCAP writer, encodes CDR, returns sample buffers to the
+//! pool. The simulation thread only copies floats into a preallocated batch.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::sync::{Arc, Mutex};
+
+use crossbeam::channel::{Receiver, Sender};
+use mcap::records::MessageHeader;
+
+use super::layout::ChannelPlan;
+
+/// A batch of logged steps: for each step, the values of every channel due at it, in
+/// channel order.
+pub struct Batch {
+    /// The steps.
+    pub steps: Vec<u64>,
+    /// The values, concatenated.
+    pub values: Vec<f64>,
+}
+
+/// What the simulation thread sends.
+pub enum ToWriter {
+    /// Steps to write.
+    Batch(Batch),
+    /// The run ended: write this metadata record, then finish the file.
+    End(std::collections::BTreeMap<String, String>),
+}
+
+/// Counts reported when the file is finished.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct WriteStats {
+    /// Messages written.
+    pub messages: u64,
+    /// Bytes in the finished file.
+    pub bytes: u64,
+}
+
+/// The thread's body. Any error is stored in `error` (so the simulation stops at its next
+/// record) and batches keep being drained, so the simulation thread never blocks.
+pub fn run_writer(
+    mut writer: mcap::Writer<BufWriter<File>>,
+    layout: Arc<Vec<(ChannelPlan, u16)>>,
+    dt_ns: u64,
+    rx: Receiver<ToWriter>,
+    free: Sender<Batch>,
+    error: Arc<Mutex<Option<String>>>,
+) -> Result<WriteStats, String> {
+    let mut bytes: Vec<u8> =
+        Vec::with_capacity(4 + 8 * layout.iter().map(|(c, _)| c.n_values()).max().unwrap_or(0));
+    let mut sequence: Vec<u32> = vec![0; layout.len()];
+    let mut stats = WriteStats::default();
+    let mut failed: Option<String> = None;
+    let fail = |e: String, failed: &mut Option<String>| {
+        if failed.is_none() {
+            *error.lock().unwrap_or_else(|p| p.into_inner()) = Some(e.clone());
+            *failed = Some(e);
+        }
+    };
+    for msg in rx.iter() {
+        match msg {
+            ToWriter::Batch(batch) => {
+                if failed.is_none() {
+                    let mut at = 0;
+                    'steps: for &k in &batch.steps {
+                        let t = k * dt_ns;
+                        for (i, (ch, id)) in layout.iter().enumerate() {
+                            if k % ch.every != 0 {
+                                continue;
+                            }
+                            let n = ch.n_values();
+                            bytes.clear();
+                            // CDR little-endian encapsulation header; all fields are
+                            // float64, so none needs alignment padding.
+                            bytes.extend_from_slice(&[0, 1, 0, 0]);
+                            for v in &batch.values[at..at + n] {
+                                bytes.extend_from_slice(&v.to_le_bytes());
+                            }
+                            at += n;
+                            let header = MessageHeader {
+                                channel_id: *id,
+                                sequence: sequence[i],
+                                log_time: t,
+                                publish_time: t,
+                            };
+                            sequence[i] = sequence[i].wrapping_add(1);
+                            if let Err(e) = writer.write_to_known_channel(&header, &bytes) {
+                                fail(format!("writing the log: {e}"), &mut failed);
+                                break 'steps;
+                            }
+                            stats.messages += 1;
+                        }
+                    }
+                }
+                // The pool may be gone if the recorder was dropped; nothing to return to.
+                let _ = free.send(batch);
+            }
+            ToWriter::End(meta) => {
+                let record = mcap::records::Metadata {
+                    name: "run_end".into(),
+                    metadata: meta,
+                };
+                if failed.is_none() {
+                    if let Err(e) = writer.write_metadata(&record) {
+                        fail(format!("writing the log: {e}"), &mut failed);
+                    }
+                }
+                break;
+            }
+        }
+    }
+    // Always finish, so the file is valid up to the last message written.
+    let finished = writer
+        .finish()
+        .map_err(|e| format!("finishing the log: {e}"));
+    let mut file = writer.into_inner();
+    let flushed = std::io::Write::flush(&mut file).map_err(|e| format!("flushing the log: {e}"));
+    if let Some(e) = failed {
+        return Err(e);
+    }
+    finished?;
+    flushed?;
+    stats.bytes = file.get_ref().metadata().map(|m| m.len()).unwrap_or(0);
+    Ok(stats)
+}

@@ -1,0 +1,72 @@
+//! `ferrolink inspect run.mcap`: what a log holds.
+
+use std::path::Path;
+
+use ferrolink_graph::mcap_log::read::LogReader;
+
+/// Prints channels, counts, time range, run metadata and attachments.
+pub fn inspect(path: &Path) -> u8 {
+    let log = match LogReader::open(path) {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return crate::DIAGRAM_ERROR;
+        }
+    };
+    println!("{}: {} bytes", path.display(), log.bytes().len());
+    if let Some((start, end, n)) = log.time_range() {
+        println!(
+            "  {n} messages, t = {} .. {} s",
+            seconds(start),
+            seconds(end)
+        );
+    }
+    match log.metadata() {
+        Ok(records) => {
+            for (name, m) in records {
+                println!("  metadata `{name}`:");
+                for (k, v) in m {
+                    println!("    {k}: {v}");
+                }
+            }
+        }
+        Err(e) => eprintln!("warning: cannot read metadata: {e}"),
+    }
+    if let Ok(att) = log.attachments() {
+        println!("  attachments:");
+        for a in att {
+            println!("    {} ({}, {} bytes)", a.name, a.media_type, a.data.len());
+        }
+    }
+    println!("  channels:");
+    println!(
+        "    {:<32} {:<36} {:>9}  fields",
+        "topic", "schema", "messages"
+    );
+    for c in log.channels() {
+        let fields: Vec<String> = c
+            .fields
+            .iter()
+            .map(|f| {
+                if f.width == 1 {
+                    f.name.clone()
+                } else {
+                    format!("{}[{}]", f.name, f.width)
+                }
+            })
+            .collect();
+        println!(
+            "    {:<32} {:<36} {:>9}  {}",
+            c.topic,
+            c.schema,
+            c.messages,
+            fields.join(", ")
+        );
+    }
+    crate::OK
+}
+
+/// Nanoseconds as seconds with every digit kept.
+pub fn seconds(ns: u64) -> String {
+    format!("{}.{:09}", ns / 1_000_000_000, ns % 1_000_000_000)
+}
