@@ -3,5 +3,6 @@
 mod common;
 mod docs;
 mod invalid_cases;
+mod mcap_log;
 mod runs;
 mod solvers;

@@ -100,3 +100,30 @@ impl Recorder for MemoryRecorder {
         Ok(())
     }
 }
+
+/// Hands every call to two recorders (an MCAP file and memory, say).
+pub struct Tee<'a> {
+    /// The first recorder.
+    pub a: &'a mut dyn Recorder,
+    /// The second recorder.
+    pub b: &'a mut dyn Recorder,
+}
+
+impl Recorder for Tee<'_> {
+    fn begin(&mut self, plan: &Plan) -> Result<(), RecordError> {
+        self.a.begin(plan)?;
+        self.b.begin(plan)
+    }
+
+    fn record(&mut self, plan: &Plan, step: u64, signals: &[f64]) -> Result<(), RecordError> {
+        self.a.record(plan, step, signals)?;
+        self.b.record(plan, step, signals)
+    }
+
+    fn end(&mut self, plan: &Plan, outcome: &Outcome) -> Result<(), RecordError> {
+        // Both must finish, even when the first fails.
+        let ra = self.a.end(plan, outcome);
+        let rb = self.b.end(plan, outcome);
+        ra.and(rb)
+    }
+}

@@ -1,0 +1,239 @@
+//! MCAP logs: round trip through our reader, determinism, failure mid-run, and an
+//! independent decode with the Python `mcap` + `mcap-ros2-support` readers.
+
+use std::path::{Path, PathBuf};
+
+use ferrolink::graph::mcap_log::layout::channel_plans;
+use ferrolink::graph::mcap_log::read::LogReader;
+use ferrolink::graph::mcap_log::{McapRecorder, RunInfo};
+use ferrolink::graph::recorder::{MemoryRecorder, Tee};
+use ferrolink::graph::{Outcome, Plan, RunOptions, Simulator, Status};
+
+use crate::common::{plan, plan_file, root};
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("ferrolink-it-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+fn info() -> RunInfo {
+    RunInfo {
+        command_line: "ferrolink run test".into(),
+        overrides: vec![],
+        tool: "ferrolink test".into(),
+    }
+}
+
+/// Runs `plan` into an MCAP file and memory at once.
+fn run_logged(plan: &Plan, path: &Path) -> (Outcome, MemoryRecorder) {
+    let mut mcap = McapRecorder::new(path, info());
+    let mut mem = MemoryRecorder::new(1);
+    let out = Simulator::new(plan).run(
+        &mut Tee {
+            a: &mut mcap,
+            b: &mut mem,
+        },
+        RunOptions::default(),
+    );
+    (out, mem)
+}
+
+fn logged() -> Plan {
+    plan_file(&root().join("tests/fixtures/logged.yaml"), &[])
+}
+
+#[test]
+fn round_trip_channels_schemas_counts_values_and_attachments() {
+    let p = logged();
+    let path = tmp("roundtrip.mcap");
+    let (out, mem) = run_logged(&p, &path);
+    assert_eq!(out.status, Status::Completed);
+    let log = LogReader::open(&path).unwrap();
+    let channels = log.channels();
+    let topics: Vec<&str> = channels.iter().map(|c| c.topic.as_str()).collect();
+    assert_eq!(
+        topics,
+        ["/c", "/s", "/pi/p", "/pi/i", "/pi/ki", "/pi/sum", "/d", "/m"],
+        "`quiet` has log: false"
+    );
+    let m = channels.iter().find(|c| c.topic == "/m").unwrap();
+    assert_eq!(m.schema, "ferrolink/msg/Demux");
+    assert_eq!(
+        m.fields
+            .iter()
+            .map(|f| (f.name.as_str(), f.width))
+            .collect::<Vec<_>>(),
+        [("y1", 1), ("y2", 2)]
+    );
+    assert_eq!(m.messages, 200 / 5 + 1, "per-block every: 5");
+    assert_eq!(m.metadata["kind"], "demux");
+    let c = channels.iter().find(|c| c.topic == "/c").unwrap();
+    assert_eq!(c.messages, 200 / 2 + 1, "diagram every: 2");
+    assert_eq!(c.fields[0].width, 3);
+    let d = channels.iter().find(|c| c.topic == "/d").unwrap();
+    assert_eq!(d.metadata["sample_time"], "period 0.01 s, offset 0 s");
+    // Values equal what the simulation produced, at the right times.
+    for ch in channel_plans(&p) {
+        let id = channels.iter().find(|c| c.topic == ch.topic).unwrap().id;
+        let got = log.values(id).unwrap();
+        let want: Vec<(u64, Vec<f64>)> = mem
+            .steps
+            .iter()
+            .enumerate()
+            .filter(|(_, k)| *k % ch.every == 0)
+            .map(|(i, &k)| {
+                (
+                    k * 1_000_000,
+                    ch.fields
+                        .iter()
+                        .flat_map(|f| mem.row(i)[f.signals.clone()].to_vec())
+                        .collect(),
+                )
+            })
+            .collect();
+        assert_eq!(got, want, "{}", ch.topic);
+    }
+    let names: Vec<String> = log
+        .attachments()
+        .unwrap()
+        .into_iter()
+        .map(|a| a.name)
+        .collect();
+    assert!(
+        names
+            .iter()
+            .any(|n| n.ends_with("tests/fixtures/logged.yaml")),
+        "{names:?}"
+    );
+    assert!(
+        names.iter().any(|n| n.ends_with("subsystems/pi.yaml")),
+        "{names:?}"
+    );
+    assert!(names.contains(&"resolved_params.yaml".to_string()));
+    let resolved = log
+        .attachments()
+        .unwrap()
+        .into_iter()
+        .find(|a| a.name == "resolved_params.yaml")
+        .unwrap();
+    let text = String::from_utf8(resolved.data).unwrap();
+    assert!(
+        text.contains("pi.p:") && text.contains("frequency: 3"),
+        "{text}"
+    );
+    assert!(text.contains("phase: 0"), "defaults are filled in: {text}");
+    let run = log.metadata_named("run").unwrap();
+    assert_eq!(
+        (
+            run["seed"].as_str(),
+            run["solver"].as_str(),
+            run["dt"].as_str()
+        ),
+        ("7", "rk4", "0.001")
+    );
+    assert_eq!(
+        log.metadata_named("run_end").unwrap()["status"],
+        "completed"
+    );
+}
+
+#[test]
+fn the_same_run_twice_gives_a_byte_identical_file() {
+    let (a, b) = (tmp("det-a.mcap"), tmp("det-b.mcap"));
+    run_logged(&logged(), &a);
+    run_logged(&logged(), &b);
+    let (a, b) = (std::fs::read(a).unwrap(), std::fs::read(b).unwrap());
+    assert!(a.len() > 1000);
+    assert!(a == b, "logs differ ({} vs {} bytes)", a.len(), b.len());
+}
+
+#[test]
+fn a_failed_run_leaves_a_finished_readable_log_saying_why() {
+    let p = plan(
+        "version: 1
+sim: { dt: 0.001, stop: 1 }
+blocks:
+  - { id: one, kind: constant }
+  - { id: den, kind: step, params: { time: 0.25, before: 1, after: 0 } }
+  - { id: div, kind: product, params: { ops: '*/' } }
+connections:
+  - one.y -> div.u1
+  - den.y -> div.u2
+",
+    );
+    let path = tmp("failed.mcap");
+    let (out, _) = run_logged(&p, &path);
+    assert!(matches!(out.status, Status::Failed(_)));
+    let log = LogReader::open(&path).expect("a valid, finished MCAP");
+    let (_, end, n) = log.time_range().unwrap();
+    assert_eq!(
+        end, 249_000_000,
+        "the last message is the step before the failure"
+    );
+    assert_eq!(n, 3 * 250);
+    let why = log.metadata_named("run_end").unwrap();
+    assert_eq!(why["status"], "failed");
+    assert!(why["reason"].contains("`div` output `y`"), "{why:?}");
+    assert_eq!(why["t"], "0.25");
+}
+
+#[test]
+fn python_mcap_readers_decode_every_channel_to_the_simulated_values() {
+    let ok = std::process::Command::new("python3")
+        .args(["-c", "import mcap, mcap_ros2.decoder"])
+        .status()
+        .is_ok_and(|s| s.success());
+    if !ok {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI must install the Python readers: pip install mcap mcap-ros2-support"
+        );
+        eprintln!("skipped: python3 with mcap and mcap-ros2-support is not installed");
+        return;
+    }
+    let p = logged();
+    let path = tmp("python.mcap");
+    let (_, mem) = run_logged(&p, &path);
+    let dir = tmp("python-expected");
+    std::fs::create_dir_all(&dir).unwrap();
+    for ch in channel_plans(&p) {
+        let mut text = String::from("t_ns");
+        for f in &ch.fields {
+            for i in 0..f.width {
+                text += &if f.width == 1 {
+                    format!(",{}", f.name)
+                } else {
+                    format!(",{}[{i}]", f.name)
+                };
+            }
+        }
+        text.push('\n');
+        for (i, &k) in mem
+            .steps
+            .iter()
+            .enumerate()
+            .filter(|(_, k)| *k % ch.every == 0)
+        {
+            text += &(k * 1_000_000).to_string();
+            for f in &ch.fields {
+                for v in &mem.row(i)[f.signals.clone()] {
+                    text += &format!(",{v:?}");
+                }
+            }
+            text.push('\n');
+        }
+        let name = format!("{}.csv", ch.topic.trim_start_matches('/').replace('/', "."));
+        std::fs::write(dir.join(name), text).unwrap();
+    }
+    let out = std::process::Command::new("python3")
+        .arg(root().join("tests/python/check_mcap.py"))
+        .arg(&path)
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    eprintln!("{stdout}{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{stdout}");
+    assert!(stdout.contains("all values equal"));
+}
