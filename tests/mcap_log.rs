@@ -54,8 +54,21 @@ fn round_trip_channels_schemas_counts_values_and_attachments() {
     let topics: Vec<&str> = channels.iter().map(|c| c.topic.as_str()).collect();
     assert_eq!(
         topics,
-        ["/c", "/s", "/pi/p", "/pi/i", "/pi/ki", "/pi/sum", "/d", "/m"],
+        ["/c", "/s", "/pi/p", "/pi/i", "/pi/ki", "/pi/sum", "/d", "/m", "/att", "/tf", "/scene"],
         "`quiet` has log: false"
+    );
+    let tf = channels.iter().find(|c| c.topic == "/tf").unwrap();
+    assert_eq!(
+        (tf.schema.as_str(), tf.messages),
+        ("tf2_msgs/msg/TFMessage", 200 / 4 + 1)
+    );
+    assert_eq!(
+        channels
+            .iter()
+            .find(|c| c.topic == "/scene")
+            .unwrap()
+            .messages,
+        1
     );
     let m = channels.iter().find(|c| c.topic == "/m").unwrap();
     assert_eq!(m.schema, "ferrolink/msg/Demux");
@@ -226,6 +239,24 @@ fn python_mcap_readers_decode_every_channel_to_the_simulated_values() {
         let name = format!("{}.csv", ch.topic.trim_start_matches('/').replace('/', "."));
         std::fs::write(dir.join(name), text).unwrap();
     }
+    let pose = p.pose.as_ref().expect("the fixture logs a pose");
+    let mut tf = String::from("t_ns,x,y,z,roll,pitch,yaw\n");
+    for (i, &k) in mem
+        .steps
+        .iter()
+        .enumerate()
+        .filter(|(_, k)| *k % pose.every == 0)
+    {
+        let row = mem.row(i);
+        let v: Vec<String> = pose
+            .position
+            .iter()
+            .chain(&pose.attitude)
+            .map(|&j| format!("{:?}", row[j]))
+            .collect();
+        tf += &format!("{},{}\n", k * 1_000_000, v.join(","));
+    }
+    std::fs::write(dir.join("tf.csv"), tf).unwrap();
     let out = std::process::Command::new("python3")
         .arg(root().join("tests/python/check_mcap.py"))
         .arg(&path)

@@ -72,6 +72,41 @@ pub enum SignalSelection {
     List(Vec<String>),
 }
 
+/// `log.pose`: a vehicle pose for Foxglove's 3D panel (`/tf`, and a body drawn by one
+/// scene message at t = 0).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PoseSpec {
+    /// Position signal, 3 elements (x, y, z in m, world frame), e.g. `quad.pos` or
+    /// `quad.x[0..3]`.
+    pub position: String,
+    /// Attitude signal: 3 elements (roll, pitch, yaw in rad, Z-Y-X Euler angles) or 4
+    /// (a unit quaternion w, x, y, z).
+    pub attitude: String,
+    /// The child frame (the body).
+    #[serde(default = "default_frame")]
+    pub frame: String,
+    /// The parent frame (the world).
+    #[serde(default = "default_parent")]
+    pub parent: String,
+    /// Log the pose every N-th step (default: the log's `every`).
+    #[serde(default)]
+    pub every: Option<u64>,
+    /// Arm length of the drawn body in m (centre to rotor), plus-configuration.
+    #[serde(default = "default_arm")]
+    pub arm: f64,
+}
+
+fn default_frame() -> String {
+    "base_link".into()
+}
+fn default_parent() -> String {
+    "world".into()
+}
+fn default_arm() -> f64 {
+    0.225
+}
+
 /// The `log` section.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LogSpec {
@@ -79,6 +114,8 @@ pub struct LogSpec {
     pub every: u64,
     /// Which signals.
     pub signals: SignalSelection,
+    /// A vehicle pose to publish as `/tf`.
+    pub pose: Option<PoseSpec>,
 }
 
 impl Default for LogSpec {
@@ -86,6 +123,7 @@ impl Default for LogSpec {
         LogSpec {
             every: 1,
             signals: SignalSelection::All,
+            pose: None,
         }
     }
 }

@@ -12,6 +12,7 @@
 //!   single-threaded zstd).
 
 pub mod layout;
+pub mod pose;
 pub mod read;
 pub mod run_record;
 pub mod writer;
@@ -46,7 +47,7 @@ pub struct McapRecorder {
 }
 
 struct Running {
-    layout: Arc<Vec<(ChannelPlan, u16)>>,
+    layout: Arc<WriterLayout>,
     tx: Sender<ToWriter>,
     free: Receiver<Batch>,
     current: Batch,
@@ -80,9 +81,34 @@ impl McapRecorder {
     }
 }
 
-/// The writer with schemas, channels, attachments and the `run` record written, and
-/// the channel ids of the layout.
-type Opened = (mcap::Writer<BufWriter<File>>, Vec<(ChannelPlan, u16)>);
+/// The writer with schemas, channels, attachments, the `run` record and the scene
+/// written, and the channel ids of the layout.
+type Opened = (mcap::Writer<BufWriter<File>>, WriterLayout);
+
+/// What the writer thread needs to encode a batch.
+pub struct WriterLayout {
+    /// The block channels and their ids.
+    pub channels: Vec<(ChannelPlan, u16)>,
+    /// The pose and the `/tf` channel id.
+    pub pose: Option<(crate::passes::plan::PosePlan, u16)>,
+}
+
+impl WriterLayout {
+    /// Values appended to a batch for step `k`.
+    fn values_at(&self, k: u64) -> usize {
+        let ch: usize = self
+            .channels
+            .iter()
+            .filter(|(c, _)| k % c.every == 0)
+            .map(|(c, _)| c.n_values())
+            .sum();
+        ch + self
+            .pose
+            .as_ref()
+            .filter(|(p, _)| k % p.every == 0)
+            .map_or(0, |(p, _)| 3 + p.attitude.len())
+    }
+}
 
 fn open_writer(path: &Path, plan: &Plan, info: &RunInfo) -> Result<Opened, RecordError> {
     let file = File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
@@ -106,6 +132,35 @@ fn open_writer(path: &Path, plan: &Plan, info: &RunInfo) -> Result<Opened, Recor
         let cid = w.add_channel(sid, &ch.topic, "cdr", &ch.metadata)?;
         layout.push((ch, cid));
     }
+    let pose = match &plan.pose {
+        None => None,
+        Some(p) => {
+            let sid = w.add_schema(
+                "tf2_msgs/msg/TFMessage",
+                "ros2msg",
+                pose::TF_SCHEMA.as_bytes(),
+            )?;
+            let tf = w.add_channel(sid, "/tf", "cdr", &BTreeMap::new())?;
+            let sid = w.add_schema(
+                "foxglove.SceneUpdate",
+                "jsonschema",
+                pose::SCENE_SCHEMA.as_bytes(),
+            )?;
+            let scene = w.add_channel(sid, "/scene", "json", &BTreeMap::new())?;
+            let header = mcap::records::MessageHeader {
+                channel_id: scene,
+                sequence: 0,
+                log_time: 0,
+                publish_time: 0,
+            };
+            w.write_to_known_channel(&header, pose::scene_json(&p.frame, p.arm).as_bytes())?;
+            Some((p.clone(), tf))
+        }
+    };
+    let layout = WriterLayout {
+        channels: layout,
+        pose,
+    };
     for f in plan.sources.files() {
         w.attach(&mcap::Attachment {
             log_time: 0,
@@ -132,11 +187,7 @@ fn open_writer(path: &Path, plan: &Plan, info: &RunInfo) -> Result<Opened, Recor
 impl Recorder for McapRecorder {
     fn begin(&mut self, plan: &Plan) -> Result<(), RecordError> {
         let (writer, layout) = open_writer(&self.path, plan, &self.info)?;
-        let per_step: usize = layout
-            .iter()
-            .map(|(c, _)| c.n_values())
-            .sum::<usize>()
-            .max(1);
+        let per_step = layout.values_at(0).max(1);
         let steps_per_batch = (BATCH_VALUES / per_step).max(1);
         let (tx, rx) = bounded::<ToWriter>(POOL);
         let (free_tx, free) = bounded::<Batch>(POOL + 1);
@@ -176,7 +227,7 @@ impl Recorder for McapRecorder {
             return Err(e.into());
         }
         let mut any = false;
-        for (ch, _) in r.layout.iter() {
+        for (ch, _) in &r.layout.channels {
             if step % ch.every == 0 {
                 any = true;
                 for f in &ch.fields {
@@ -185,6 +236,12 @@ impl Recorder for McapRecorder {
                         .extend_from_slice(&signals[f.signals.clone()]);
                 }
             }
+        }
+        if let Some((p, _)) = r.layout.pose.as_ref().filter(|(p, _)| step % p.every == 0) {
+            any = true;
+            r.current
+                .values
+                .extend(p.position.iter().chain(&p.attitude).map(|&i| signals[i]));
         }
         if any {
             r.current.steps.push(step);

@@ -8,7 +8,8 @@ use std::sync::{Arc, Mutex};
 use crossbeam::channel::{Receiver, Sender};
 use mcap::records::MessageHeader;
 
-use super::layout::ChannelPlan;
+use super::pose::encode_tf;
+use super::WriterLayout;
 
 /// A batch of logged steps: for each step, the values of every channel due at it, in
 /// channel order.
@@ -40,15 +41,21 @@ pub struct WriteStats {
 /// record) and batches keep being drained, so the simulation thread never blocks.
 pub fn run_writer(
     mut writer: mcap::Writer<BufWriter<File>>,
-    layout: Arc<Vec<(ChannelPlan, u16)>>,
+    layout: Arc<WriterLayout>,
     dt_ns: u64,
     rx: Receiver<ToWriter>,
     free: Sender<Batch>,
     error: Arc<Mutex<Option<String>>>,
 ) -> Result<WriteStats, String> {
-    let mut bytes: Vec<u8> =
-        Vec::with_capacity(4 + 8 * layout.iter().map(|(c, _)| c.n_values()).max().unwrap_or(0));
-    let mut sequence: Vec<u32> = vec![0; layout.len()];
+    let widest = layout
+        .channels
+        .iter()
+        .map(|(c, _)| c.n_values())
+        .max()
+        .unwrap_or(0);
+    let mut bytes: Vec<u8> = Vec::with_capacity(4 + 8 * widest.max(16));
+    // One sequence counter per channel, and one for `/tf`.
+    let mut sequence: Vec<u32> = vec![0; layout.channels.len() + 1];
     let mut stats = WriteStats::default();
     let mut failed: Option<String> = None;
     let fail = |e: String, failed: &mut Option<String>| {
@@ -64,7 +71,7 @@ pub fn run_writer(
                     let mut at = 0;
                     'steps: for &k in &batch.steps {
                         let t = k * dt_ns;
-                        for (i, (ch, id)) in layout.iter().enumerate() {
+                        for (i, (ch, id)) in layout.channels.iter().enumerate() {
                             if k % ch.every != 0 {
                                 continue;
                             }
@@ -84,6 +91,34 @@ pub fn run_writer(
                                 publish_time: t,
                             };
                             sequence[i] = sequence[i].wrapping_add(1);
+                            if let Err(e) = writer.write_to_known_channel(&header, &bytes) {
+                                fail(format!("writing the log: {e}"), &mut failed);
+                                break 'steps;
+                            }
+                            stats.messages += 1;
+                        }
+                        if let Some((p, id)) =
+                            layout.pose.as_ref().filter(|(p, _)| k % p.every == 0)
+                        {
+                            let n = 3 + p.attitude.len();
+                            let v = &batch.values[at..at + n];
+                            at += n;
+                            encode_tf(
+                                &mut bytes,
+                                t,
+                                &p.parent,
+                                &p.frame,
+                                [v[0], v[1], v[2]],
+                                &v[3..],
+                            );
+                            let seq = sequence.last_mut().expect("one slot for /tf");
+                            let header = MessageHeader {
+                                channel_id: *id,
+                                sequence: *seq,
+                                log_time: t,
+                                publish_time: t,
+                            };
+                            *seq = seq.wrapping_add(1);
                             if let Err(e) = writer.write_to_known_channel(&header, &bytes) {
                                 fail(format!("writing the log: {e}"), &mut failed);
                                 break 'steps;

@@ -55,7 +55,7 @@ const TEST_KEYS: &[&str] = &[
     "expect",
 ];
 const BLOCK_KEYS: &[&str] = &["id", "kind", "params", "sample_time", "file", "log"];
-const LOG_KEYS: &[&str] = &["every", "signals"];
+const LOG_KEYS: &[&str] = &["every", "signals", "pose"];
 
 fn key(s: &str) -> PathSeg {
     PathSeg::Key(s.to_string())
@@ -690,6 +690,11 @@ pub fn parse_connection(text: &str) -> Result<(Endpoint, Vec<Endpoint>), (usize,
     Ok((src, dsts))
 }
 
+/// Parses one signal name, `block.port` with an optional selection.
+pub fn parse_signal(text: &str) -> Result<Endpoint, (usize, usize, String)> {
+    parse_endpoint(text, 0, text.len())
+}
+
 fn parse_endpoint(text: &str, from: usize, to: usize) -> Result<Endpoint, (usize, usize, String)> {
     let raw = &text[from..to];
     let lead = raw.len() - raw.trim_start().len();
@@ -773,6 +778,18 @@ fn parse_log(cx: &mut Ctx, v: Option<&Value>) -> LogSpec {
                     &[key("log"), key("every")],
                     false,
                     "`every` must be an integer >= 1 (log every N-th step)",
+                );
+            }
+        }
+    }
+    if let Some(p) = m.get("pose") {
+        log.pose = cx.typed(p, &[key("log"), key("pose")], "`log.pose`");
+        if let Some(pose) = &log.pose {
+            if !(pose.arm.is_finite() && pose.arm > 0.0) || pose.every == Some(0) {
+                cx.err(
+                    &[key("log"), key("pose")],
+                    false,
+                    "`log.pose` needs `arm` > 0 m and `every` >= 1",
                 );
             }
         }

@@ -67,6 +67,23 @@ pub struct SubsystemInfo {
     pub file: String,
 }
 
+/// The resolved `log.pose`: signal-buffer indices of the position and attitude.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PosePlan {
+    /// x, y, z.
+    pub position: [usize; 3],
+    /// roll, pitch, yaw, or a quaternion w, x, y, z.
+    pub attitude: Vec<usize>,
+    /// Child frame.
+    pub frame: String,
+    /// Parent frame.
+    pub parent: String,
+    /// Every N-th step.
+    pub every: u64,
+    /// Arm length of the drawn body, m.
+    pub arm: f64,
+}
+
 /// The compiled diagram.
 pub struct Plan {
     /// Every file read.
@@ -95,6 +112,8 @@ pub struct Plan {
     pub graph: petgraph::stable_graph::StableDiGraph<usize, PortWire>,
     /// Subsystem instances.
     pub subsystems: Vec<SubsystemInfo>,
+    /// The vehicle pose to log as `/tf`, if the diagram asks for one.
+    pub pose: Option<PosePlan>,
 }
 
 impl Plan {
@@ -146,6 +165,11 @@ pub fn plan(
     let mut blocks = Vec::with_capacity(w.blocks.len());
     let mut errors = Vec::new();
     let selection = log_selection(&sources, &w, &mut errors);
+    let pose = w
+        .log
+        .pose
+        .as_ref()
+        .and_then(|p| resolve_pose(&sources, &w, &port_start, p, &mut errors));
     let default_every = w.log.every;
     for (bi, (inst, rate)) in w.blocks.into_iter().zip(rates).enumerate() {
         let spec = inst.block.spec();
@@ -219,6 +243,7 @@ pub fn plan(
         n_xd: nxd,
         graph: w.graph,
         subsystems,
+        pose,
     })
 }
 
@@ -285,4 +310,74 @@ fn log_selection(
             sel
         }
     }
+}
+
+fn resolve_pose(
+    sources: &Sources,
+    w: &Wired,
+    port_start: &[Vec<usize>],
+    spec: &crate::spec::PoseSpec,
+    errors: &mut Vec<Diagnostic>,
+) -> Option<PosePlan> {
+    let mut find = |field: &str, text: &str, widths: &[usize]| -> Option<Vec<usize>> {
+        let path = [
+            PathSeg::Key("log".into()),
+            PathSeg::Key("pose".into()),
+            PathSeg::Key(field.into()),
+        ];
+        let fail = |msg: String| Diagnostic::at(sources, FileId(0), &path, false, msg);
+        let ep = match crate::passes::parse::parse_signal(text) {
+            Ok(ep) => ep,
+            Err((_, _, msg)) => {
+                errors.push(fail(msg));
+                return None;
+            }
+        };
+        let full = format!("{}.{}", ep.block, ep.port);
+        let found = w.blocks.iter().enumerate().find_map(|(b, inst)| {
+            let (bp, port) = full.rsplit_once('.')?;
+            (inst.path == bp).then(|| inst.block.spec().output_index(port).map(|p| (b, p)))?
+        });
+        let Some((b, p)) = found else {
+            let names: Vec<String> = w
+                .blocks
+                .iter()
+                .flat_map(|b| {
+                    b.block
+                        .spec()
+                        .outputs()
+                        .iter()
+                        .map(move |p| format!("{}.{}", b.path, p.name))
+                })
+                .collect();
+            errors.push(
+                fail(format!("no output `{full}` for `{field}`"))
+                    .suggest(&full, names.iter().map(String::as_str)),
+            );
+            return None;
+        };
+        let width = w.blocks[b].block.spec().outputs()[p].width;
+        let (a, z) = ep.sel.map_or((0, width), |s| (s.start, s.end));
+        if z > width || !widths.contains(&(z - a)) {
+            let want: Vec<String> = widths.iter().map(|n| n.to_string()).collect();
+            errors.push(fail(format!(
+                "`{field}` must select {} elements, `{text}` selects {} (the port has {width})",
+                want.join(" or "),
+                z.saturating_sub(a)
+            )));
+            return None;
+        }
+        Some((a..z).map(|e| port_start[b][p] + e).collect())
+    };
+    let position = find("position", &spec.position, &[3]);
+    let attitude = find("attitude", &spec.attitude, &[3, 4]);
+    let (position, attitude) = (position?, attitude?);
+    Some(PosePlan {
+        position: [position[0], position[1], position[2]],
+        attitude,
+        frame: spec.frame.clone(),
+        parent: spec.parent.clone(),
+        every: spec.every.unwrap_or(w.log.every),
+        arm: spec.arm,
+    })
 }
