@@ -1,6 +1,7 @@
 //! Logging cost: a 50-signal diagram at 1 kHz for 180 s, without a log, with every
 //! signal at every step, and at the default decimation. Run with `cargo bench --bench
-//! logging`; prints wall time, file size and messages per second.
+//! logging`; prints wall time, file size and messages per second. `STOP=S` shortens the
+//! flight.
 //!
 //! The diagram is 50 blocks with one scalar output each (50 channels: the worst case
 //! for message count, which dominates MCAP size and write time), integrating sines so
@@ -13,7 +14,11 @@ use ferrolink::graph::recorder::{NullRecorder, Recorder};
 use ferrolink::graph::{compile_str, RunOptions, Simulator, Status};
 
 fn diagram(every: Option<u64>) -> String {
-    let mut s = String::from("version: 1\nsim: { dt: 0.001, stop: 180 }\nblocks:\n");
+    let stop: f64 = std::env::var("STOP")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(180.0);
+    let mut s = format!("version: 1\nsim: {{ dt: 0.001, stop: {stop} }}\nblocks:\n");
     for i in 0..25 {
         s += &format!(
             "  - {{ id: s{i}, kind: sine, params: {{ frequency: {} }} }}\n",
@@ -52,16 +57,17 @@ fn run(every: Option<u64>, log: bool) -> (f64, u64, u64) {
 }
 
 fn main() {
-    println!("50 signals (50 blocks, 1 channel each), dt = 1 ms, 180 s = 180 000 steps");
+    let stop = std::env::var("STOP").unwrap_or_else(|_| "180".into());
+    println!("50 signals (50 blocks, 1 channel each), dt = 1 ms, stop {stop} s, rk4");
     println!(
         "{:<34} {:>8} {:>12} {:>10} {:>14}",
         "case", "wall s", "messages", "MB", "messages/s"
     );
     let cases: [(&str, Option<u64>, bool); 4] = [
         ("no log", None, false),
-        ("log every step (every: 1)", Some(1), true),
-        ("log every: 10 (100 Hz)", Some(10), true),
-        ("log every: 100 (10 Hz)", Some(100), true),
+        ("default log (100 Hz = every 10)", None, true),
+        ("every step (every: 1)", Some(1), true),
+        ("every: 100 (10 Hz)", Some(100), true),
     ];
     for (name, every, log) in cases {
         let (wall, n, bytes) = run(every, log);

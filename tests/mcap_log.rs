@@ -152,6 +152,40 @@ fn round_trip_channels_schemas_counts_values_and_attachments() {
 }
 
 #[test]
+fn a_run_spanning_many_batches_logs_every_sample_once() {
+    // 20 values a step: about 3300 steps per batch, so 20 000 steps take several batches
+    // through the pool and back.
+    let p = plan(
+        "version: 1
+sim: { dt: 0.001, stop: 20 }
+blocks:
+  - { id: t, kind: clock }
+  - { id: v, kind: gain, params: { k: 2 } }
+  - { id: c, kind: constant, params: { value: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18] } }
+connections:
+  - t.t -> v.u
+log: { every: 1 }
+",
+    );
+    let path = tmp("batches.mcap");
+    let (out, _) = run_logged(&p, &path);
+    assert_eq!(out.status, Status::Completed);
+    let log = LogReader::open(&path).unwrap();
+    assert_eq!(log.time_range().unwrap(), (0, 20_000_000_000, 3 * 20_001));
+    let v = log
+        .channels()
+        .into_iter()
+        .find(|c| c.topic == "/v")
+        .unwrap();
+    let values = log.values(v.id).unwrap();
+    assert_eq!(values.len(), 20_001);
+    for (i, (t, vals)) in values.iter().enumerate() {
+        assert_eq!(*t, i as u64 * 1_000_000);
+        assert_eq!(vals[0], 2.0 * (i as f64 * 0.001), "sample {i}");
+    }
+}
+
+#[test]
 fn the_same_run_twice_gives_a_byte_identical_file() {
     let (a, b) = (tmp("det-a.mcap"), tmp("det-b.mcap"));
     run_logged(&logged(), &a);
@@ -173,6 +207,7 @@ blocks:
 connections:
   - one.y -> div.u1
   - den.y -> div.u2
+log: { every: 1 }
 ",
     );
     let path = tmp("failed.mcap");

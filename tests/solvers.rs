@@ -1,6 +1,7 @@
 //! Solvers through whole diagrams: convergence order, tolerance, exact sample hits.
 
-use ferrolink::graph::Status;
+use ferrolink::graph::recorder::MemoryRecorder;
+use ferrolink::graph::{RunOptions, Simulator, Status};
 
 use crate::common::{plan, run, series};
 
@@ -132,15 +133,13 @@ connections:
 log: { every: 100 }
 ",
     );
-    let (out, rec) = run(&p);
+    let mut rec = MemoryRecorder::new(100);
+    let out = Simulator::new(&p).run(&mut rec, RunOptions::default());
     assert_eq!(out.status, Status::Completed);
     // ∫ held clock over [0, 1] = Σ_{n=0}^{9} 0.1 · n·0.1 = 0.45.
     let (t, i) = *series(&p, &rec, "i.y").last().unwrap();
     assert!((t - 1.0).abs() < 1e-12);
     assert!((i - 0.45).abs() < 1e-12, "integral {i}");
-    assert!(
-        rec.steps.iter().all(|k| k % 100 == 0),
-        "only log samples are visited: {:?}",
-        rec.steps
-    );
+    // Ten intervals between hits: a handful of adaptive steps each, not one per dt.
+    assert!(out.adaptive_steps.0 < 100, "{:?}", out.adaptive_steps);
 }

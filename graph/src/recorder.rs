@@ -19,6 +19,13 @@ pub trait Recorder {
     /// `log_every` themselves.
     fn record(&mut self, plan: &Plan, step: u64, signals: &[f64]) -> Result<(), RecordError>;
 
+    /// A sampling period (in steps) of the recorder's own, on top of the blocks' log
+    /// rates: the run loop calls [`Recorder::record`] at these steps too (and the
+    /// adaptive solver lands on them). `None`: only the plan's log rates.
+    fn every(&self) -> Option<u64> {
+        None
+    }
+
     /// Called once at the end, whether the run completed or failed.
     fn end(&mut self, _plan: &Plan, _outcome: &Outcome) -> Result<(), RecordError> {
         Ok(())
@@ -84,6 +91,10 @@ impl MemoryRecorder {
 }
 
 impl Recorder for MemoryRecorder {
+    fn every(&self) -> Option<u64> {
+        Some(self.every)
+    }
+
     fn begin(&mut self, plan: &Plan) -> Result<(), RecordError> {
         self.width = plan.n_signals;
         let n = (plan.stop_steps / self.every + 1) as usize;
@@ -115,6 +126,13 @@ impl Recorder for Tee<'_> {
         self.b.begin(plan)
     }
 
+    fn every(&self) -> Option<u64> {
+        match (self.a.every(), self.b.every()) {
+            (Some(x), Some(y)) => Some(gcd(x, y)),
+            (x, y) => x.or(y),
+        }
+    }
+
     fn record(&mut self, plan: &Plan, step: u64, signals: &[f64]) -> Result<(), RecordError> {
         self.a.record(plan, step, signals)?;
         self.b.record(plan, step, signals)
@@ -125,5 +143,13 @@ impl Recorder for Tee<'_> {
         let ra = self.a.end(plan, outcome);
         let rb = self.b.end(plan, outcome);
         ra.and(rb)
+    }
+}
+
+fn gcd(a: u64, b: u64) -> u64 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
     }
 }

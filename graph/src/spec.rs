@@ -107,11 +107,23 @@ fn default_arm() -> f64 {
     0.225
 }
 
+/// The default log rate in Hz when `log.every` is not given. Message count dominates
+/// MCAP size and write time (each message carries an uncompressed index entry), and
+/// 100 Hz keeps a 50-signal, 180 s flight at 1 kHz under 25 MB and 1 s of writing, while
+/// plots of a control loop look the same as at 1 kHz. `every: 1` logs every step.
+pub const DEFAULT_LOG_HZ: f64 = 100.0;
+
+/// `log.every` when the diagram does not give it: the steps in 1/[`DEFAULT_LOG_HZ`] s,
+/// at least 1.
+pub fn default_log_every(dt: f64) -> u64 {
+    ((1.0 / DEFAULT_LOG_HZ) / dt).round().max(1.0) as u64
+}
+
 /// The `log` section.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LogSpec {
-    /// Log every N-th step (1 = every step).
-    pub every: u64,
+    /// Log every N-th step (1 = every step); `None`: the default, 100 Hz.
+    pub every: Option<u64>,
     /// Which signals.
     pub signals: SignalSelection,
     /// A vehicle pose to publish as `/tf`.
@@ -121,7 +133,7 @@ pub struct LogSpec {
 impl Default for LogSpec {
     fn default() -> Self {
         LogSpec {
-            every: 1,
+            every: None,
             signals: SignalSelection::All,
             pose: None,
         }

@@ -93,11 +93,7 @@ fn run_case(path: &Path, tally: &mut Tally) -> u8 {
         }
     }
 
-    // Record every step, whatever the case's `log` says: the simulator hands a step to
-    // the recorder only when some block is due to be logged.
-    for b in &mut plan.blocks {
-        b.log_every = Some(1);
-    }
+    // MemoryRecorder::new(1) asks the run loop for every step, whatever `log` says.
     let mut rec = MemoryRecorder::new(1);
     let outcome = Simulator::new(&plan).run(&mut rec, RunOptions::default());
     let failure = match &outcome.status {

@@ -127,7 +127,11 @@ pub fn run_writer(
                         }
                     }
                 }
-                // The pool may be gone if the recorder was dropped; nothing to return to.
+                // Empty it (keeping its capacity) and return it to the pool; the pool may
+                // be gone if the recorder was dropped.
+                let mut batch = batch;
+                batch.steps.clear();
+                batch.values.clear();
                 let _ = free.send(batch);
             }
             ToWriter::End(meta) => {

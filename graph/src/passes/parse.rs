@@ -772,7 +772,7 @@ fn parse_log(cx: &mut Ctx, v: Option<&Value>) -> LogSpec {
     cx.check_keys(m, &[key("log")], LOG_KEYS, "`log`");
     if let Some(e) = m.get("every") {
         match e.as_u64() {
-            Some(n) if n >= 1 => log.every = n,
+            Some(n) if n >= 1 => log.every = Some(n),
             _ => {
                 cx.err(
                     &[key("log"), key("every")],

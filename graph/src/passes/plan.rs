@@ -170,7 +170,10 @@ pub fn plan(
         .pose
         .as_ref()
         .and_then(|p| resolve_pose(&sources, &w, &port_start, p, &mut errors));
-    let default_every = w.log.every;
+    let default_every = w
+        .log
+        .every
+        .unwrap_or_else(|| crate::spec::default_log_every(w.sim.dt));
     for (bi, (inst, rate)) in w.blocks.into_iter().zip(rates).enumerate() {
         let spec = inst.block.spec();
         let inputs = ni..ni + spec.input_width();
@@ -377,7 +380,10 @@ fn resolve_pose(
         attitude,
         frame: spec.frame.clone(),
         parent: spec.parent.clone(),
-        every: spec.every.unwrap_or(w.log.every),
+        every: spec
+            .every
+            .or(w.log.every)
+            .unwrap_or_else(|| crate::spec::default_log_every(w.sim.dt)),
         arm: spec.arm,
     })
 }

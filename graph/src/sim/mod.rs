@@ -231,6 +231,12 @@ impl<'p> Simulator<'p> {
             mut progress,
             cancel,
         } = opts;
+        if let Some(e) = rec
+            .every()
+            .filter(|&e| e >= 1 && !self.log_periods.contains(&e))
+        {
+            self.log_periods.push(e);
+        }
         while status.is_none() {
             let k = self.step;
             if k % 1024 == 0 {
