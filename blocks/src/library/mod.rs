@@ -4,12 +4,17 @@
 use crate::registry::KindInfo;
 
 pub mod discrete;
+pub mod disturbances;
 pub mod dynamics;
 pub mod math;
+pub mod paper;
 pub mod routing;
+pub mod sensors;
 pub mod sources;
 pub mod subsystem;
+pub mod trajectories;
 pub mod values;
+pub mod vehicle;
 
 /// Every kind, in the order `ferrolink blocks` lists them.
 pub(crate) fn all_kinds() -> Vec<KindInfo> {
@@ -19,6 +24,11 @@ pub(crate) fn all_kinds() -> Vec<KindInfo> {
         routing::KINDS,
         dynamics::KINDS,
         discrete::KINDS,
+        vehicle::KINDS,
+        trajectories::KINDS,
+        disturbances::KINDS,
+        sensors::KINDS,
+        paper::KINDS,
         &[subsystem::KIND],
     ]
     .concat()
