@@ -75,7 +75,7 @@ fn dp45_meets_its_tolerance_with_few_steps() {
         eprintln!(
             "dp45 tol {tol:e}: max |x - cos t| = {worst:.3e}, {acc} accepted, {rej} rejected steps"
         );
-        assert!(worst < 20.0 * tol, "tol {tol:e}: error {worst:e}");
+        assert!(worst < 5.0 * tol, "tol {tol:e}: error {worst:e}");
         assert!(acc >= 10, "at least one step per event");
     }
 }

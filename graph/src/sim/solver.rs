@@ -253,7 +253,7 @@ mod tests {
             // Local error control: the global error over ~1.6 periods stays within a
             // small multiple of the tolerance.
             assert!(
-                err < 20.0 * tol,
+                err < 5.0 * tol,
                 "tol {tol:e}: error {err:e} after {} steps",
                 ad.accepted
             );
