@@ -52,7 +52,7 @@ pub fn test(cases: &[PathBuf]) -> u8 {
 /// Compiles, runs and checks one case; returns its exit code.
 fn run_case(path: &Path, tally: &mut Tally) -> u8 {
     let shown = path.display();
-    let (mut plan, doc) = match compile_file_as(path, &[], Role::TestCase) {
+    let (plan, doc) = match compile_file_as(path, &[], Role::TestCase) {
         Ok(x) => x,
         Err(e) => {
             println!("FAIL {shown}");
