@@ -303,3 +303,60 @@ fn python_mcap_readers_decode_every_channel_to_the_simulated_values() {
     assert!(out.status.success(), "{stdout}");
     assert!(stdout.contains("all values equal"));
 }
+
+#[test]
+fn a_cancelled_run_and_a_panicking_step_still_finish_the_log() {
+    use std::sync::atomic::AtomicBool;
+
+    // Ctrl-C: the flag is checked every 1024 steps.
+    let p = logged();
+    let path = tmp("cancelled.mcap");
+    let cancel = AtomicBool::new(true);
+    let mut mcap = McapRecorder::new(&path, info());
+    let out = Simulator::new(&p).run(
+        &mut mcap,
+        RunOptions {
+            progress: None,
+            cancel: Some(&cancel),
+        },
+    );
+    assert_eq!(out.status, Status::Cancelled);
+    let why = LogReader::open(&path)
+        .unwrap()
+        .metadata_named("run_end")
+        .unwrap();
+    assert_eq!(why["status"], "cancelled");
+
+    // A panic inside the step (here in a second recorder, the same path as a panicking
+    // block) is caught; the MCAP recorder still finishes its file.
+    struct Panics;
+    impl ferrolink::graph::recorder::Recorder for Panics {
+        fn record(
+            &mut self,
+            _: &Plan,
+            step: u64,
+            _: &[f64],
+        ) -> Result<(), ferrolink::graph::recorder::RecordError> {
+            assert!(step < 100, "boom at step {step}");
+            Ok(())
+        }
+    }
+    let path = tmp("panicked.mcap");
+    let mut mcap = McapRecorder::new(&path, info());
+    let out = Simulator::new(&p).run(
+        &mut Tee {
+            a: &mut mcap,
+            b: &mut Panics,
+        },
+        RunOptions::default(),
+    );
+    assert!(
+        matches!(&out.status, Status::Failed(ferrolink::graph::SimError::Panic { message, .. }) if message.contains("boom")),
+        "{:?}",
+        out.status
+    );
+    let log = LogReader::open(&path).expect("a valid, finished MCAP");
+    let why = log.metadata_named("run_end").unwrap();
+    assert_eq!(why["status"], "failed");
+    assert!(why["reason"].contains("boom at step 100"), "{why:?}");
+}
