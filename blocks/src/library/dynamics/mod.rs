@@ -8,6 +8,7 @@ use crate::registry::KindInfo;
 
 pub mod first_order_lag;
 pub mod integrator;
+pub mod pid;
 pub mod state_space;
 pub mod transfer_function;
 
@@ -17,6 +18,7 @@ pub(crate) const KINDS: &[KindInfo] = &[
     state_space::KIND,
     transfer_function::KIND,
     first_order_lag::KIND,
+    pid::KIND,
 ];
 
 /// The sample time of a block with continuous state: always continuous. A discrete

@@ -2,5 +2,7 @@
 
 use crate::registry::KindInfo;
 
+pub mod sensor;
+
 /// The kinds of this group.
-pub(crate) const KINDS: &[KindInfo] = &[];
+pub(crate) const KINDS: &[KindInfo] = &[sensor::KIND];

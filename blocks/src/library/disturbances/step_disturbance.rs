@@ -1,0 +1,126 @@
+//! The `step_disturbance` block: a constant disturbance `κ_y` switched on after `t_y`
+//! (section 4.1.2, the y-axis position disturbance).
+
+use crate::check;
+use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, SampleTime, State};
+use crate::params::{BuildContext, FromParams, ParamError};
+use crate::registry::KindInfo;
+
+// The doc lives in a local macro so the struct's rustdoc and the registry entry
+// (`ferrolink blocks step_disturbance`) share one text.
+macro_rules! doc {
+    () => {
+        r#"A constant disturbance that switches on after a given time.
+
+Ahmed & Alrasheedi 2025, section 4.1.2 (d_y = κ_y ∀ t > t_y, κ_y = 1); t_y is not
+given in the paper, ERRATA S2 uses 10 s.
+
+```text
+d = 0        for t ≤ t_y
+d = κ_y      for t > t_y       (strictly after, as printed; every element, width `width`)
+```
+
+| port | dir | width   | meaning         |
+|------|-----|---------|-----------------|
+| d    | out | `width` | the disturbance |
+
+At major steps `t = k·dt`, so with `t_y = k·dt` the step is first seen at step `k + 1`.
+
+Feedthrough: none (no inputs). Sample time: continuous (or the diagram's `sample_time`)."#
+    };
+}
+
+#[doc = doc!()]
+pub struct StepDisturbance {
+    spec: BlockSpec,
+    kappa: f64,
+    t_y: f64,
+}
+
+/// Registry entry of `step_disturbance`.
+pub const KIND: KindInfo = KindInfo::of::<StepDisturbance>("step_disturbance", doc!());
+
+crate::block_params! {
+    /// Parameters of [`StepDisturbance`].
+    pub struct StepDisturbanceParams {
+        /// Magnitude κ_y after the switch (paper: 1).
+        kappa: f64 = 1.0; "",
+        /// Switch time t_y: d = κ_y for t > t_y (not in the paper; ERRATA S2: 10 s).
+        t_y: f64 = 10.0; "s",
+        /// Width of d (every element takes the same value).
+        width: usize = 1; "",
+    }
+}
+
+impl FromParams for StepDisturbance {
+    type Params = StepDisturbanceParams;
+
+    fn from_params(p: StepDisturbanceParams, cx: &BuildContext) -> Result<Self, ParamError> {
+        let kappa = check::finite("kappa", p.kappa)?;
+        let t_y = check::finite("t_y", p.t_y)?;
+        let width = check::at_least_one("width", p.width)?;
+        let spec = BlockSpec::new()
+            .output("d", width)
+            .sample_time(cx.sample_time_or(SampleTime::Continuous));
+        Ok(StepDisturbance { spec, kappa, t_y })
+    }
+}
+
+impl Block for StepDisturbance {
+    fn spec(&self) -> &BlockSpec {
+        &self.spec
+    }
+
+    fn outputs(&self, cx: &Context, _x: &State, _u: &Inputs, y: &mut Outputs) {
+        let d = if cx.t > self.t_y { self.kappa } else { 0.0 };
+        y.port(0).fill(d);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::harness::Harness;
+    use crate::params::PathSeg;
+
+    #[test]
+    fn ports_and_no_state() {
+        let h = Harness::of_kind("step_disturbance", "{ width: 2 }").unwrap();
+        assert!(h.spec().inputs().is_empty());
+        assert_eq!(h.spec().outputs()[0].name, "d");
+        assert_eq!(h.spec().outputs()[0].width, 2);
+        assert_eq!(h.spec().n_continuous() + h.spec().n_discrete(), 0);
+    }
+
+    #[test]
+    fn switches_after_t_y() {
+        let mut h = Harness::of_kind("step_disturbance", "").unwrap();
+        for (t, d) in [
+            (0.0, 0.0),
+            (9.999, 0.0),
+            (10.0, 0.0),
+            (10.001, 1.0),
+            (180.0, 1.0),
+        ] {
+            h.set_time(t);
+            assert_eq!(h.output("d"), vec![d], "t = {t}");
+        }
+        let mut h =
+            Harness::of_kind("step_disturbance", "{ kappa: -2.5, t_y: 1, width: 2 }").unwrap();
+        h.set_time(0.5);
+        assert_eq!(h.output("d"), vec![0.0, 0.0]);
+        h.set_time(1.5);
+        assert_eq!(h.output("d"), vec![-2.5, -2.5]);
+    }
+
+    #[test]
+    fn rejects_bad_parameters_by_field() {
+        for (yaml, field) in [
+            ("{ kappa: .nan }", "kappa"),
+            ("{ t_y: .inf }", "t_y"),
+            ("{ width: 0 }", "width"),
+        ] {
+            let e = Harness::of_kind("step_disturbance", yaml).err().unwrap();
+            assert_eq!(e.field, vec![PathSeg::Key(field.into())], "{yaml}");
+        }
+    }
+}
