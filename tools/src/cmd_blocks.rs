@@ -339,7 +339,7 @@ mod tests {
         );
         assert!(text.contains("did you mean `gain`?"), "{text}");
         assert!(text.contains("`integrator`"), "{text}");
-        assert!(!unknown_kind_text("quadrotorxyz", kinds).contains("did you mean"));
+        assert!(!unknown_kind_text("zzzzzzzz", kinds).contains("did you mean"));
     }
 
     #[test]

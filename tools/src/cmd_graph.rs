@@ -418,7 +418,11 @@ connections:
     /// A diagram with instance `outer` of a subsystem that holds instance `inner` of
     /// another, written to a fresh temp dir.
     fn nested() -> Plan {
-        let dir = std::env::temp_dir().join(format!("ferrolink-graph-test-{}", std::process::id()));
+        // One folder per call: tests run in parallel and each removes its own.
+        static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let n = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let dir =
+            std::env::temp_dir().join(format!("ferrolink-graph-test-{}-{n}", std::process::id()));
         std::fs::create_dir_all(dir.join("subs")).unwrap();
         std::fs::write(
             dir.join("subs/leaf.yaml"),
