@@ -1,5 +1,6 @@
 //! The integration tests: one binary (ripgrep's layout), one module per concern.
 
+mod baseline;
 mod common;
 mod docs;
 mod invalid_cases;
