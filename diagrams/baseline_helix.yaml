@@ -11,7 +11,7 @@
 # integral for the held random torques; the position loop is ten times slower (2 rad/s,
 # damping 0.9) so the inner loop follows, with an integral that removes the 1 m/s^2 step
 # disturbance in y. U is saturated at +-5 m/s^2 so a large initial error stays inside
-# the rotors. thrust (4 b w_max^2 = 39.4 N against 2 (9.81 + 5) = 29.6 N).
+# the rotors' thrust (4 b w_max^2 = 39.4 N against 2 (9.81 + 5) = 29.6 N).
 #
 #   cargo run --release -p ferrolink-tools -- run diagrams/baseline_helix.yaml --out baseline_helix.mcap
 version: 1
