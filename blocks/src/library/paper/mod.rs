@@ -16,6 +16,7 @@ pub mod high_gain_observer;
 pub mod mrac_adaptation;
 pub mod mrac_law;
 pub mod position_to_attitude;
+pub mod realised_acceleration;
 pub mod reference_model;
 pub mod sliding_mode;
 
@@ -30,6 +31,7 @@ pub(crate) const KINDS: &[KindInfo] = &[
     mrac_adaptation::KIND,
     mrac_law::KIND,
     position_to_attitude::KIND,
+    realised_acceleration::KIND,
 ];
 
 #[cfg(test)]
