@@ -5,5 +5,6 @@ mod common;
 mod docs;
 mod invalid_cases;
 mod mcap_log;
+mod paper_loop;
 mod runs;
 mod solvers;

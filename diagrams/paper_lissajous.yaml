@@ -1,0 +1,104 @@
+# The paper's closed loop, flown on the Lissajous: Ahmed & Alrasheedi, "Commanded
+# Filter-Based Robust Model Reference Adaptive Control for Quadrotor UAV with State
+# Estimation Subject to Disturbances", Drones 2025, 9, 181, sections 3-4, Figure 3,
+# in the working reading of ERRATA.md (E1-E18, S1-S6, P1-P4, gain table of section 7).
+#
+# Section 4.1.1 (aggressive manoeuvres):
+#   3-D Lissajous x = 5 sin(6πt/180), y = 5 sin(4πt/180), z = 5 sin(2πt/180) + 5;
+# t_f = 180 s; the vehicle starts on the ground at the origin, at rest.
+# All six disturbances of section 4.1.2 act on quad.d (order φ̈, θ̈, ψ̈, ẍ, ÿ, z̈):
+# roll Gaussian, pitch uniform, yaw band-limited noise (angular accelerations, S4),
+# x harmonic (S1), y step at 10 s (S2), z chirp (S3).
+#
+# Figure 3: trajectory -> position axes x, y, z (subsystems/position_axis.yaml) ->
+# position_to_attitude (eqs. 73-74) -> attitude axes roll, pitch, yaw
+# (subsystems/attitude_axis.yaml) -> mixer (eq. 4 inverted) -> quadrotor. Every
+# controller and observer uses the HGO estimates (Corollary 2); the position DOs and
+# HGOs are fed the realised acceleration (ERRATA E10), the attitude ones the realised
+# torques quad.u[1..4].
+#
+# Run:
+#   cargo run --release -p ferrolink-tools -- run diagrams/paper_lissajous.yaml --out lissajous.mcap
+#   cargo run --release -p ferrolink-tools -- export lissajous.mcap --csv lissajous_csv/
+# Shorter: --stop 40, or --set sim.stop=40. MRAC adaptation off (ERRATA section 5):
+#   --set x.gamma11=0 --set x.gamma22=0 --set x.alpha=0 --set x.beta=0, and the same for
+#   y, z, roll, pitch, yaw.
+# Measured (seed 0, 180 s): position RMSE x / y / z over t > 20 s
+#   0.026 / 0.004 / 0.020 m (MRAC off: 0.017 / 0.003 / 0.006);
+# no rotor saturation, no position_to_attitude safeguard active.
+version: 1
+description: Ahmed & Alrasheedi 2025 quadrotor controller (Figure 3) on the Lissajous, all disturbances
+sim: { dt: 0.001, stop: 180, solver: rk4, seed: 0 }
+blocks:
+  - { id: traj, kind: lissajous }            # section 4.1.1, paper defaults
+  - { id: quad, kind: quadrotor }         # Table 1; x0 = 0: on the ground at the origin
+  - { id: mix, kind: mixer }              # omega in [0, 1000] rad/s (S5)
+  - { id: p2a, kind: position_to_attitude }  # eqs. 73-74, safeguards of P4
+  - { id: acc, kind: realised_acceleration } # U = (U_p/m) R e3 - g e3 at the measured attitude (E10)
+  - { id: psi_des, kind: constant, params: { value: 0 } }   # ψ_des = 0 (P4, S5)
+  # Coupling f of eq. 7 (a_φ θ̇ ψ̇ etc.): exactly 0 with Table 1's equal inertias (ERRATA M4);
+  # the tiny gyroscopic term J_r/I·θ̇·Ω_r is left to the DOs. Also f = 0 for position.
+  - { id: coupling, kind: constant, params: { value: 0 } }
+  # Disturbances, section 4.1.2.
+  - { id: d_roll, kind: gaussian_disturbance }    # N(0, 1) rad/s², held 1 s (S4)
+  - { id: d_pitch, kind: uniform_disturbance }    # U(-0.25, 0.25) rad/s², held 1 s (S4)
+  - { id: d_yaw, kind: band_limited_noise }       # power 0.05, Ts = 1 s (S4)
+  - { id: d_x, kind: harmonic_disturbance }       # sin(0.1 t) m/s² (S1)
+  - { id: d_y, kind: step_disturbance }           # 1 m/s² after t_y = 10 s (S2)
+  - { id: d_z, kind: chirp_disturbance }          # 1 + 0.1 sin(chirp 0.1 -> 0.001 Hz) m/s² (S3)
+  # Position axes (ERRATA section 7, columns x, y, z).
+  - { id: x, kind: subsystem, file: subsystems/position_axis.yaml }
+  - id: y
+    kind: subsystem
+    file: subsystems/position_axis.yaml
+    params: { gamma11: 1.0e-3, alpha: 0.01, beta: 0.08, gamma: 15, eta: 30, c1: 2 }  # c1: Table 2 gives 0 (E8/E16)
+  - id: z
+    kind: subsystem
+    file: subsystems/position_axis.yaml
+    params: { gamma11: 1.0e-4, alpha: 0.001, beta: 0.02, gamma: 5, eta: 50, c1: 1 }
+  # Attitude axes (ERRATA section 7, columns roll, pitch, yaw); c = 1/I (E2).
+  - { id: roll, kind: subsystem, file: subsystems/attitude_axis.yaml, params: { c: 285.7142857142857, c1: 120, eta: 30 } }
+  - { id: pitch, kind: subsystem, file: subsystems/attitude_axis.yaml, params: { c: 285.7142857142857, c1: 100, eta: 20 } }
+  - { id: yaw, kind: subsystem, file: subsystems/attitude_axis.yaml, params: { c: 285.7142857142857, c1: 100, eta: 20 } }
+connections:
+  # plant
+  - mix.omega -> quad.omega
+  - d_roll.d -> quad.d[0]
+  - d_pitch.d -> quad.d[1]
+  - d_yaw.d -> quad.d[2]
+  - d_x.d -> quad.d[3]
+  - d_y.d -> quad.d[4]
+  - d_z.d -> quad.d[5]
+  # realised acceleration for the position observers (E10)
+  - quad.u[0] -> acc.thrust
+  - quad.att -> acc.att
+  # position loop
+  - traj.pos[0] -> x.r
+  - traj.pos[1] -> y.r
+  - traj.pos[2] -> z.r
+  - quad.pos[0] -> x.y
+  - quad.pos[1] -> y.y
+  - quad.pos[2] -> z.y
+  - acc.acc[0] -> x.U
+  - acc.acc[1] -> y.U
+  - acc.acc[2] -> z.U
+  - coupling.y -> x.f, y.f, z.f, roll.f, pitch.f, yaw.f
+  - x.U -> p2a.U_x
+  - y.U -> p2a.U_y
+  - z.U -> p2a.U_z
+  - psi_des.y -> p2a.psi, yaw.r
+  # attitude loop
+  - p2a.phi_des -> roll.r
+  - p2a.theta_des -> pitch.r
+  - quad.att[0] -> roll.y
+  - quad.att[1] -> pitch.y
+  - quad.att[2] -> yaw.y
+  - quad.u[1] -> roll.U
+  - quad.u[2] -> pitch.U
+  - quad.u[3] -> yaw.U
+  # mixer
+  - p2a.U_p -> mix.u[0]
+  - roll.U -> mix.u[1]
+  - pitch.U -> mix.u[2]
+  - yaw.U -> mix.u[3]
+log: { every: 10, pose: { position: quad.pos, attitude: quad.att } }
