@@ -1,0 +1,86 @@
+//! A run's signals by role: what the report's metrics and figures are computed from.
+//!
+//! INTERFACE shared by `report` (metrics, tables), `report` figures/HTML and `sweep`:
+//! change it only additively.
+
+use std::collections::BTreeMap;
+
+/// What a signal means to the report: the keys of a diagram's `report:` section.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum Role {
+    /// Real position x, y, z (m), world frame.
+    Position,
+    /// Desired position x, y, z (m).
+    Reference,
+    /// Real velocity (m/s), for the phase portraits.
+    Velocity,
+    /// Real attitude roll, pitch, yaw (rad).
+    Attitude,
+    /// Desired attitude (rad).
+    AttitudeReference,
+    /// Estimated position (m), e.g. the high-gain observers' x1_hat.
+    PositionEstimate,
+    /// Estimated velocity (m/s).
+    VelocityEstimate,
+    /// Estimated attitude (rad).
+    AttitudeEstimate,
+    /// Disturbances acting on the plant, in the order of `DisturbanceEstimate`.
+    Disturbance,
+    /// The disturbance observers' estimates, element for element with `Disturbance`.
+    DisturbanceEstimate,
+    /// Control inputs U1..U4 (N, N m).
+    Control,
+    /// Rotor speeds (rad/s).
+    RotorSpeed,
+    /// Thrust of each rotor (N).
+    RotorThrust,
+    /// Drag torque of each rotor (N m).
+    RotorTorque,
+    /// Total power (W).
+    Power,
+    /// 1 while any actuator is clamped, else 0.
+    Saturated,
+}
+
+/// One scalar signal over time, as logged (or recorded in memory).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trace {
+    /// Signal name in the diagram, `block.port[i]` (`x.hgo.x1_hat`, `quad.pos[0]`).
+    pub name: String,
+    /// Short label for tables and legends (`x`, `roll`, `T1`): the port's element
+    /// label when it has one, else the name.
+    pub label: String,
+    /// Unit of the port (may be empty).
+    pub unit: String,
+    /// Sample times (s), increasing.
+    pub t: Vec<f64>,
+    /// Values, one per sample time.
+    pub v: Vec<f64>,
+}
+
+/// Everything the report knows about one run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunData {
+    /// Short name of the run (the log's file stem), used in legends and tables.
+    pub name: String,
+    /// Diagram path as recorded in the run metadata.
+    pub diagram: String,
+    /// How the run ended: `completed`, `failed: ...`, `cancelled`.
+    pub status: String,
+    /// Time (s) of the last sample.
+    pub stop: f64,
+    /// Initial ascent excluded from the "after ascent" metrics (s); `report.ascent`.
+    pub ascent: f64,
+    /// The traces of each role present, elements in order.
+    pub roles: BTreeMap<Role, Vec<Trace>>,
+}
+
+impl RunData {
+    /// The traces of `role`, empty when the diagram did not name it.
+    pub fn get(&self, role: Role) -> &[Trace] {
+        self.roles.get(&role).map(Vec::as_slice).unwrap_or(&[])
+    }
+}
