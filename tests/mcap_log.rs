@@ -5,8 +5,10 @@ use std::path::{Path, PathBuf};
 
 use ferrolink::graph::mcap_log::layout::channel_plans;
 use ferrolink::graph::mcap_log::read::LogReader;
+use ferrolink::graph::mcap_log::report_record::{decode, LoggedElement};
 use ferrolink::graph::mcap_log::{McapRecorder, RunInfo};
 use ferrolink::graph::recorder::{MemoryRecorder, Tee};
+use ferrolink::graph::report_spec::Role;
 use ferrolink::graph::{Outcome, Plan, RunOptions, Simulator, Status};
 
 use crate::common::{plan, plan_file, root};
@@ -149,6 +151,44 @@ fn round_trip_channels_schemas_counts_values_and_attachments() {
         log.metadata_named("run_end").unwrap()["status"],
         "completed"
     );
+    // The report record names, for every role element, where its samples are.
+    let report = decode(&log.metadata_named("report").unwrap()).unwrap();
+    assert_eq!(report.ascent, 0.05);
+    let roles: Vec<Role> = report.roles.keys().copied().collect();
+    assert_eq!(
+        roles,
+        [
+            Role::Position,
+            Role::Reference,
+            Role::Attitude,
+            Role::Control,
+            Role::Power
+        ]
+    );
+    fn at(e: &LoggedElement) -> (&str, &str, &str, usize) {
+        (&e.name, &e.topic, &e.field, e.index)
+    }
+    let reference: Vec<_> = report.roles[&Role::Reference].iter().map(at).collect();
+    assert_eq!(
+        reference,
+        [
+            ("m.y1", "/m", "y1", 0),
+            ("m.y2[0]", "/m", "y2", 0),
+            ("m.y2[1]", "/m", "y2", 1)
+        ]
+    );
+    let control = &report.roles[&Role::Control][0];
+    assert_eq!(
+        at(control),
+        ("pi.u", "/pi/sum", "y", 0),
+        "a subsystem outport is logged as the block output behind it"
+    );
+    let position = &report.roles[&Role::Position];
+    assert_eq!(
+        position.iter().map(|e| e.index).collect::<Vec<_>>(),
+        [0, 1, 2]
+    );
+    assert_eq!(position[1].name, "c.y[1]");
 }
 
 #[test]

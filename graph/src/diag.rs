@@ -230,9 +230,24 @@ fn token_len(line: &str, col: usize) -> usize {
         Some(q @ ('"' | '\'')) => rest[1..].find(q).map_or(rest.len(), |p| p + 2),
         Some('{' | '[') => rest.chars().count(),
         Some(_) => {
-            // A plain scalar ends at a flow separator, a comment, or `: ` after a key.
+            // A plain scalar ends at a flow separator, a comment, or `: ` after a key;
+            // a `]` closing a `[` of the scalar itself (`quad.pos[0]`) is part of it.
+            let mut depth = 0usize;
+            let close = rest.char_indices().find_map(|(i, c)| match c {
+                '[' => {
+                    depth += 1;
+                    None
+                }
+                ']' if depth > 0 => {
+                    depth -= 1;
+                    None
+                }
+                ']' => Some(i),
+                _ => None,
+            });
             let end = [
-                rest.find([',', '}', ']', '#']),
+                rest.find([',', '}', '#']),
+                close,
                 rest.find(": "),
                 rest.strip_suffix(':').map(str::len),
             ]
@@ -281,5 +296,12 @@ mod tests {
             "{text}"
         );
         assert!(text.contains("= help: did you mean `gain`?"), "{text}");
+    }
+
+    #[test]
+    fn a_caret_covers_an_element_selection_but_not_a_closing_flow_bracket() {
+        assert_eq!(token_len("  position: quad.pos[0..2]", 13), 14);
+        assert_eq!(token_len("  signals: [a.y, b.y]", 18), 3);
+        assert_eq!(token_len("  x: [q.y[1]]", 7), 6);
     }
 }

@@ -246,6 +246,8 @@ pub struct Doc {
     pub connections: Vec<ConnEntry>,
     /// `log`.
     pub log: LogSpec,
+    /// `report` (diagrams and test cases).
+    pub report: Option<crate::report_spec::ReportSpec>,
     /// `expect` (test cases only; kept raw for the test runner).
     pub expect: Option<serde_yaml::Value>,
 }

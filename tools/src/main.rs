@@ -11,6 +11,9 @@ mod cmd_rerun;
 mod cmd_run;
 mod cmd_test;
 mod progress;
+// Used by `ferrolink report` (next commit) and by `sweep`.
+#[allow(dead_code)]
+mod report;
 mod test_expect;
 
 use std::path::PathBuf;

@@ -6,6 +6,8 @@
 //! - attachments: every source file as loaded, and the resolved parameters;
 //! - metadata `run` (seed, dt, stop, solver, tool, diagram hash, command line) at the
 //!   start and `run_end` (status, reason, step, time) at the end, also after a failure;
+//! - metadata `report` (the resolved `report:` section, see [`report_record`]) when the
+//!   diagram has one;
 //! - the simulation thread copies floats into preallocated batches and hands them over a
 //!   bounded channel (backpressure, bounded memory); nothing allocates per step;
 //! - the same plan and seed give a byte-identical file (no wall-clock anywhere,
@@ -14,6 +16,7 @@
 pub mod layout;
 pub mod pose;
 pub mod read;
+pub mod report_record;
 pub mod run_record;
 pub mod writer;
 
@@ -120,7 +123,9 @@ fn open_writer(path: &Path, plan: &Plan, info: &RunInfo) -> Result<Opened, Recor
     let mut w = options.create(BufWriter::with_capacity(1 << 20, file))?;
     let mut layout = Vec::new();
     let mut schema_ids: BTreeMap<String, u16> = BTreeMap::new();
-    for ch in channel_plans(plan) {
+    let plans = channel_plans(plan);
+    let report = report_record::encode(plan, &plans);
+    for ch in plans {
         let sid = match schema_ids.get(&ch.schema_name) {
             Some(&id) => id,
             None => {
@@ -181,6 +186,12 @@ fn open_writer(path: &Path, plan: &Plan, info: &RunInfo) -> Result<Opened, Recor
         name: "run".into(),
         metadata: run_record::run_metadata(plan, info),
     })?;
+    if let Some(metadata) = report {
+        w.write_metadata(&mcap::records::Metadata {
+            name: report_record::RECORD.into(),
+            metadata,
+        })?;
+    }
     Ok((w, layout))
 }
 

@@ -29,6 +29,9 @@ pub struct ChannelInfo {
     pub messages: u64,
 }
 
+/// The decoded messages of a channel: (log time in ns, values).
+pub type Messages = Vec<(u64, Vec<f64>)>;
+
 /// A metadata record: its name and its key-value pairs.
 pub type MetadataRecord = (String, BTreeMap<String, String>);
 
@@ -167,12 +170,19 @@ impl LogReader {
 
     /// Every message of channel `id` decoded as float64s: (log time in ns, values).
     pub fn values(&self, id: u16) -> Result<Vec<(u64, Vec<f64>)>, String> {
-        let mut out = Vec::new();
+        let mut all = self.values_of(&[id])?;
+        Ok(all.remove(&id).unwrap_or_default())
+    }
+
+    /// The messages of every channel in `ids`, decoded as for [`LogReader::values`], in
+    /// one pass over the file (each pass decompresses every chunk).
+    pub fn values_of(&self, ids: &[u16]) -> Result<BTreeMap<u16, Messages>, String> {
+        let mut out: BTreeMap<u16, Messages> = ids.iter().map(|&id| (id, Vec::new())).collect();
         for m in mcap::MessageStream::new(&self.bytes).map_err(|e| e.to_string())? {
             let m = m.map_err(|e| e.to_string())?;
-            if m.channel.id != id {
+            let Some(list) = out.get_mut(&m.channel.id) else {
                 continue;
-            }
+            };
             let data = m
                 .data
                 .get(4..)
@@ -181,7 +191,7 @@ impl LogReader {
                 .chunks_exact(8)
                 .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
                 .collect();
-            out.push((m.log_time, v));
+            list.push((m.log_time, v));
         }
         Ok(out)
     }

@@ -72,6 +72,8 @@ pub struct Instantiated {
     pub sim: SimSpec,
     /// The diagram's `log`.
     pub log: LogSpec,
+    /// The diagram's `report`.
+    pub report: Option<crate::report_spec::ReportSpec>,
     /// Every block, in file order with subsystems expanded in place.
     pub blocks: Vec<Inst>,
     /// Every subsystem instance.
@@ -153,6 +155,7 @@ pub fn instantiate(
             Ok(Instantiated {
                 sim,
                 log: doc.log,
+                report: doc.report,
                 blocks,
                 subs,
                 wires,

@@ -6,4 +6,5 @@ pub mod order;
 pub mod parse;
 pub mod plan;
 pub mod rates;
+pub mod report;
 pub mod wire;

@@ -34,6 +34,7 @@ const DIAGRAM_KEYS: &[&str] = &[
     "blocks",
     "connections",
     "log",
+    "report",
 ];
 const SUBSYSTEM_KEYS: &[&str] = &[
     "version",
@@ -52,6 +53,7 @@ const TEST_KEYS: &[&str] = &[
     "blocks",
     "connections",
     "log",
+    "report",
     "expect",
 ];
 const BLOCK_KEYS: &[&str] = &["id", "kind", "params", "sample_time", "file", "log"];
@@ -287,6 +289,14 @@ pub fn parse(sources: &Sources, file: FileId, role: Role) -> Result<Doc, Diagnos
     let blocks = parse_blocks(&mut cx, top.get("blocks"), role);
     let connections = parse_connections(&mut cx, top.get("connections"));
     let log = parse_log(&mut cx, top.get("log"));
+    let report = match (top.get("report"), role) {
+        (Some(v), Role::Diagram | Role::TestCase) => {
+            let (spec, errors) = crate::report_spec::parse_report(sources, file, v);
+            cx.errors.extend(errors);
+            spec
+        }
+        _ => None,
+    };
     let expect = top.get("expect").cloned();
 
     if cx.errors.is_empty() {
@@ -299,6 +309,7 @@ pub fn parse(sources: &Sources, file: FileId, role: Role) -> Result<Doc, Diagnos
             blocks,
             connections,
             log,
+            report,
             expect,
         })
     } else {
@@ -735,7 +746,7 @@ fn parse_endpoint(text: &str, from: usize, to: usize) -> Result<Endpoint, (usize
     })
 }
 
-fn parse_selection(inner: &str) -> Option<Selection> {
+pub(crate) fn parse_selection(inner: &str) -> Option<Selection> {
     let num = |s: &str| s.trim().parse::<usize>().ok();
     if let Some((a, b)) = inner.split_once("..=") {
         let (a, b) = (num(a)?, num(b)?);

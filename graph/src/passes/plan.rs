@@ -114,6 +114,8 @@ pub struct Plan {
     pub subsystems: Vec<SubsystemInfo>,
     /// The vehicle pose to log as `/tf`, if the diagram asks for one.
     pub pose: Option<PosePlan>,
+    /// The resolved `report:` section: which signal plays which role.
+    pub report: Option<crate::report_spec::ReportPlan>,
 }
 
 impl Plan {
@@ -163,6 +165,7 @@ pub fn plan(
     }
     let mut gathers: Vec<Gather> = Vec::new();
     let mut blocks = Vec::with_capacity(w.blocks.len());
+    let mut log_off = Vec::with_capacity(w.blocks.len());
     let mut errors = Vec::new();
     let selection = log_selection(&sources, &w, &mut errors);
     let pose = w
@@ -202,6 +205,7 @@ pub fn plan(
             (Some(ports), None) => (Some(default_every), ports.clone()),
             (None, _) => (None, vec![false; spec.outputs().len()]),
         };
+        log_off.push(inst.log == Some(BlockLog::Off));
         let outputs = port_start[bi][0]..port_start[bi][0] + spec.output_width();
         blocks.push(PlannedBlock {
             key: rng::key(w.sim.seed, &inst.path),
@@ -221,6 +225,16 @@ pub fn plan(
             entry: inst.entry,
         });
     }
+    let report = w.report.as_ref().and_then(|spec| {
+        let cx = crate::passes::report::ReportCx {
+            sources: &sources,
+            blocks: &blocks,
+            log_off: &log_off,
+            subs: &w.subs,
+            sub_outputs: &w.sub_outputs,
+        };
+        crate::passes::report::resolve(&cx, spec, &mut errors)
+    });
     if !errors.is_empty() {
         return Err((sources, Diagnostics(errors)));
     }
@@ -247,6 +261,7 @@ pub fn plan(
         graph: w.graph,
         subsystems,
         pose,
+        report,
     })
 }
 

@@ -51,12 +51,20 @@ pub struct PortWire {
     pub origin: WireOrigin,
 }
 
+/// A block output element: (block index, output port, element).
+pub type OutputElem = (usize, usize, usize);
+
+/// Per subsystem, per outport, per element: the block output behind it, if driven.
+pub type SubOutputs = Vec<Vec<Vec<Option<OutputElem>>>>;
+
 /// The output of the pass.
 pub struct Wired {
     /// Everything the previous pass produced, less the raw wires.
     pub sim: crate::spec::SimSpec,
     /// The diagram's `log`.
     pub log: crate::spec::LogSpec,
+    /// The diagram's `report`.
+    pub report: Option<crate::report_spec::ReportSpec>,
     /// Top-level parameters after overrides.
     pub params: Vec<(String, serde_yaml::Value)>,
     /// Blocks, in file order.
@@ -65,6 +73,10 @@ pub struct Wired {
     pub subs: Vec<SubInst>,
     /// `drivers[b][i][e]`: the source of element `e` of input `i` of block `b`.
     pub drivers: Vec<Vec<Vec<Driver>>>,
+    /// `sub_outputs[s][o][e]`: the block output (block, port, element) behind element
+    /// `e` of outport `o` of subsystem `s`, `None` when it is not driven. Lets a
+    /// subsystem outport be named as a signal (`x.x1_hat`) outside the wires.
+    pub sub_outputs: SubOutputs,
     /// The block graph: one node per block (weight = block index), one edge per
     /// port-level wire.
     pub graph: StableDiGraph<usize, PortWire>,
@@ -132,6 +144,7 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
     let Instantiated {
         sim,
         log,
+        report,
         blocks,
         subs,
         wires,
@@ -368,6 +381,28 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
     if !errors.is_empty() {
         return Err(Diagnostics(errors));
     }
+    let hop_limit = blocks.len() + subs.len() + 1;
+    let sub_outputs = subs
+        .iter()
+        .enumerate()
+        .map(|(sub, s)| {
+            (0..s.outports.len())
+                .map(|port| {
+                    (0..s.outports[port].width)
+                        .map(|elem| {
+                            let src = Src::Virt {
+                                sub,
+                                inport: false,
+                                port,
+                                elem,
+                            };
+                            follow(&drivers_of, src, hop_limit)
+                        })
+                        .collect()
+                })
+                .collect()
+        })
+        .collect();
     let mut graph = StableDiGraph::new();
     let nodes: Vec<NodeIndex> = (0..blocks.len()).map(|i| graph.add_node(i)).collect();
     for (bi, ports) in drivers.iter().enumerate() {
@@ -393,13 +428,45 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
     Ok(Wired {
         sim,
         log,
+        report,
         params,
         blocks,
         subs,
         drivers,
+        sub_outputs,
         graph,
         nodes,
     })
+}
+
+/// The block output behind `src`, following subsystem ports (at most `limit` hops).
+fn follow(
+    drivers_of: &HashMap<Sink, Vec<(Src, WireOrigin)>>,
+    mut src: Src,
+    limit: usize,
+) -> Option<OutputElem> {
+    for _ in 0..=limit {
+        match src {
+            Src::Out { block, port, elem } => return Some((block, port, elem)),
+            Src::Virt {
+                sub,
+                inport,
+                port,
+                elem,
+            } => {
+                src = drivers_of
+                    .get(&Sink::Virt {
+                        sub,
+                        inport,
+                        port,
+                        elem,
+                    })?
+                    .first()?
+                    .0;
+            }
+        }
+    }
+    None
 }
 
 struct EndCx<'a> {

@@ -5,45 +5,9 @@
 
 use std::collections::BTreeMap;
 
-/// What a signal means to the report: the keys of a diagram's `report:` section.
-#[derive(
-    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
-)]
-#[serde(rename_all = "snake_case")]
-pub enum Role {
-    /// Real position x, y, z (m), world frame.
-    Position,
-    /// Desired position x, y, z (m).
-    Reference,
-    /// Real velocity (m/s), for the phase portraits.
-    Velocity,
-    /// Real attitude roll, pitch, yaw (rad).
-    Attitude,
-    /// Desired attitude (rad).
-    AttitudeReference,
-    /// Estimated position (m), e.g. the high-gain observers' x1_hat.
-    PositionEstimate,
-    /// Estimated velocity (m/s).
-    VelocityEstimate,
-    /// Estimated attitude (rad).
-    AttitudeEstimate,
-    /// Disturbances acting on the plant, in the order of `DisturbanceEstimate`.
-    Disturbance,
-    /// The disturbance observers' estimates, element for element with `Disturbance`.
-    DisturbanceEstimate,
-    /// Control inputs U1..U4 (N, N m).
-    Control,
-    /// Rotor speeds (rad/s).
-    RotorSpeed,
-    /// Thrust of each rotor (N).
-    RotorThrust,
-    /// Drag torque of each rotor (N m).
-    RotorTorque,
-    /// Total power (W).
-    Power,
-    /// 1 while any actuator is clamped, else 0.
-    Saturated,
-}
+/// What a signal means to the report: the keys of a diagram's `report:` section. Defined
+/// in the graph crate, which parses and validates that section.
+pub use ferrolink_graph::report_spec::Role;
 
 /// One scalar signal over time, as logged (or recorded in memory).
 #[derive(Debug, Clone, PartialEq)]

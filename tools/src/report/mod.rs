@@ -5,4 +5,9 @@
 //! run records that mapping in the log, so a log is reported without its diagram.
 
 pub mod data;
+pub mod from_log;
+pub mod from_memory;
 pub mod metrics;
+
+#[cfg(test)]
+mod tests;

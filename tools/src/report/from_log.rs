@@ -1,0 +1,137 @@
+//! [`RunData`] from an MCAP log: the `report` record says where each role's samples are.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use ferrolink_graph::mcap_log::read::LogReader;
+use ferrolink_graph::mcap_log::report_record::{self, LoggedElement};
+
+use super::data::{RunData, Trace};
+
+/// Where one element's samples are: channel id and offset in the message's values.
+struct Slot {
+    channel: u16,
+    offset: usize,
+}
+
+impl RunData {
+    /// Reads the run logged in `path`. The name is the file stem; the status comes from
+    /// the `run_end` record (`completed`, `failed: why`, `cancelled`).
+    pub fn from_mcap(path: &Path) -> Result<RunData, String> {
+        let shown = path.display();
+        let log = LogReader::open(path)?;
+        let records = log
+            .metadata()
+            .map_err(|e| format!("{shown}: cannot read its metadata: {e}"))?;
+        let record = |name: &str| records.iter().find(|(n, _)| n == name).map(|(_, m)| m);
+        let report = record(report_record::RECORD).ok_or_else(|| {
+            format!(
+                "{shown} has no `report` record: the diagram it was run from has no `report:` \
+                 section (add one naming the position, reference, ... signals, see \
+                 diagrams/README.md, and run it again)"
+            )
+        })?;
+        let report = report_record::decode(report).map_err(|e| format!("{shown}: {e}"))?;
+        let channels = log.channels();
+        let mut slots: BTreeMap<(usize, usize), Slot> = BTreeMap::new();
+        for (r, elements) in report.roles.values().enumerate() {
+            for (i, e) in elements.iter().enumerate() {
+                slots.insert(
+                    (r, i),
+                    locate(&channels, e).map_err(|m| format!("{shown}: {m}"))?,
+                );
+            }
+        }
+        let mut ids: Vec<u16> = slots.values().map(|s| s.channel).collect();
+        ids.sort_unstable();
+        ids.dedup();
+        let values = log
+            .values_of(&ids)
+            .map_err(|e| format!("{shown}: cannot read its messages: {e}"))?;
+        let mut roles = BTreeMap::new();
+        let mut stop: f64 = 0.0;
+        for (r, (role, elements)) in report.roles.iter().enumerate() {
+            let mut traces = Vec::with_capacity(elements.len());
+            for (i, e) in elements.iter().enumerate() {
+                let slot = &slots[&(r, i)];
+                let msgs = &values[&slot.channel];
+                let mut t = Vec::with_capacity(msgs.len());
+                let mut v = Vec::with_capacity(msgs.len());
+                for (ns, vals) in msgs {
+                    let x = vals.get(slot.offset).ok_or_else(|| {
+                        format!(
+                            "{shown}: a message on `{}` is shorter than its schema (corrupt log?)",
+                            e.topic
+                        )
+                    })?;
+                    t.push(*ns as f64 / 1e9);
+                    v.push(*x);
+                }
+                stop = stop.max(t.last().copied().unwrap_or(0.0));
+                traces.push(Trace {
+                    name: e.name.clone(),
+                    label: e.label.clone(),
+                    unit: e.unit.clone(),
+                    t,
+                    v,
+                });
+            }
+            roles.insert(*role, traces);
+        }
+        let status = match record("run_end") {
+            None => "unknown: the log has no `run_end` record".to_string(),
+            Some(end) => match end.get("status").map(String::as_str) {
+                Some("failed") => {
+                    format!("failed: {}", end.get("reason").map_or("", String::as_str))
+                }
+                Some(s) => s.to_string(),
+                None => "unknown".to_string(),
+            },
+        };
+        Ok(RunData {
+            name: path
+                .file_stem()
+                .map_or_else(|| shown.to_string(), |s| s.to_string_lossy().into_owned()),
+            diagram: record("run")
+                .and_then(|m| m.get("diagram").cloned())
+                .unwrap_or_default(),
+            status,
+            stop,
+            ascent: report.ascent,
+            roles,
+        })
+    }
+}
+
+/// The channel and value offset of element `e`.
+fn locate(
+    channels: &[ferrolink_graph::mcap_log::read::ChannelInfo],
+    e: &LoggedElement,
+) -> Result<Slot, String> {
+    let c = channels
+        .iter()
+        .find(|c| c.topic == e.topic)
+        .ok_or_else(|| {
+            format!(
+                "the `report` record places `{}` on topic `{}`, which the log does not have",
+                e.name, e.topic
+            )
+        })?;
+    let mut offset = 0;
+    for f in &c.fields {
+        if f.name == e.field {
+            if e.index >= f.width {
+                break;
+            }
+            return Ok(Slot {
+                channel: c.id,
+                offset: offset + e.index,
+            });
+        }
+        offset += f.width;
+    }
+    Err(format!(
+        "the `report` record places `{}` at element {} of field `{}` of `{}`, which its schema does not have",
+        e.name, e.index, e.field, e.topic
+    ))
+}
