@@ -10,6 +10,7 @@ mod cmd_inspect;
 mod cmd_rerun;
 mod cmd_run;
 mod cmd_test;
+mod graph_view;
 mod progress;
 mod test_expect;
 

@@ -1,0 +1,11 @@
+//! Drawings of a compiled diagram: the shared [`model::View`] and one renderer per
+//! format of `ferrolink graph`.
+
+pub mod dot;
+mod ids;
+pub mod mermaid;
+pub mod model;
+pub mod svg;
+
+#[cfg(test)]
+pub mod fixtures;
