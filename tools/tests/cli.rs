@@ -1,4 +1,4 @@
-//! The `ferrolink` binary end to end: exit codes, logs, inspect, export, rerun.
+//! The `ferrolink` binary end to end: exit codes, logs, inspect, export, rerun, graph.
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
@@ -132,4 +132,59 @@ fn rerun_notices_a_different_log() {
     std::fs::write(&log, bytes).unwrap();
     let rerun = ferrolink(&["rerun", &log]);
     assert_ne!(rerun.status.code(), Some(0), "{}", text(&rerun));
+}
+
+/// The SVG figures of the docs, with the diagram each is drawn from.
+const FIGURES: [(&str, &str); 2] = [
+    (
+        "diagrams/paper_lissajous.yaml",
+        "docs/figures/paper_lissajous.svg",
+    ),
+    ("diagrams/demo_servo.yaml", "docs/figures/demo_servo.svg"),
+];
+
+#[test]
+fn the_svg_figures_in_the_docs_are_what_graph_draws() {
+    for (diagram, figure) in FIGURES {
+        let out = ferrolink(&["graph", diagram, "--format", "svg"]);
+        assert_eq!(out.status.code(), Some(0), "{}", text(&out));
+        let committed = std::fs::read(root().join(figure)).unwrap_or_default();
+        assert!(
+            out.stdout == committed,
+            "{figure} is not what `graph` draws now; regenerate it from the repository root:\n  \
+             cargo run -p ferrolink-tools -- graph {diagram} --format svg > {figure}"
+        );
+    }
+}
+
+#[test]
+fn graph_svg_has_an_element_per_block_wire_and_instance_of_the_dot_graph() {
+    for (diagram, _) in FIGURES {
+        let svg = ferrolink(&["graph", diagram, "--format", "svg"]);
+        let dot = ferrolink(&["graph", diagram, "--format", "dot"]);
+        assert_eq!(svg.status.code(), Some(0), "{}", text(&svg));
+        let svg = String::from_utf8(svg.stdout).expect("UTF-8");
+        let dot = String::from_utf8(dot.stdout).expect("UTF-8");
+        let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{diagram}: {e}"));
+        let count = |class: &str| {
+            doc.descendants()
+                .filter(|n| {
+                    n.attribute("class")
+                        .is_some_and(|c| c.split(' ').any(|c| c == class))
+                })
+                .count()
+        };
+        // The DOT graph has a `[label=...]` line per node and per edge, the edges being
+        // the ones with an arrow, and a `subgraph cluster_` per instance.
+        let labelled = dot.lines().filter(|l| l.contains("[label=\"")).count();
+        let edges = dot
+            .lines()
+            .filter(|l| l.contains(" -> ") && l.contains("[label=\""))
+            .count();
+        let clusters = dot.matches("subgraph cluster_").count();
+        assert!(edges > 0, "{dot}");
+        assert_eq!(count("block"), labelled - edges, "{diagram}");
+        assert_eq!(count("wire"), edges, "{diagram}");
+        assert_eq!(count("cluster"), clusters, "{diagram}");
+    }
 }
