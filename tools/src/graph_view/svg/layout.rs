@@ -17,6 +17,8 @@ use super::instance::{self, Piece, Role};
 pub struct ClusterBox {
     /// Its box, title band included.
     pub rect: Rect,
+    /// Hierarchical path of the instance, e.g. `roll`.
+    pub path: String,
     /// `roll (subsystems/axis.yaml)`.
     pub title: String,
     /// Nesting depth: 1 for a top-level instance.

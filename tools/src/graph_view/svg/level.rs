@@ -11,7 +11,7 @@ const NODESEP: f64 = 22.0;
 /// Space between edges routed side by side.
 const EDGESEP: f64 = 6.0;
 /// Space between columns (dagre halves it to make room for a bend column between ranks).
-const RANKSEP: f64 = 48.0;
+const RANKSEP: f64 = 40.0;
 
 /// An edge of a level, between two nodes by index.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

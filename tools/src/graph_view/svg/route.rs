@@ -53,6 +53,9 @@ pub struct End {
     pub at: Point,
     /// The box the port sits on, and its node index in the level.
     pub on: Option<(usize, Rect)>,
+    /// Left and right edge of the column the box stands in (wider than the box when a
+    /// wider box shares the column); the port itself for a point.
+    pub span: (f64, f64),
 }
 
 /// Is a segment from `from` to `to` drawn right to left?
@@ -60,25 +63,33 @@ pub fn is_feedback(from: Point, to: Point) -> bool {
     to.x <= from.x + 2.0 * STUB
 }
 
-/// The points of the segment from output `from` to input `to` through `bends`.
+/// The points of the segment from output `from` to input `to` through `bends`. A wire
+/// runs level out of its port to the edge of the port's column, and level into the
+/// other port from the edge of its column, so that it changes height only in the gaps
+/// between columns.
 pub fn route(from: End, to: End, bends: &[Point], lanes: &mut Lanes) -> Vec<Point> {
+    let mut pts = vec![from.at];
     if !is_feedback(from.at, to.at) {
-        let mut pts = vec![from.at];
+        if from.span.1 > from.at.x {
+            pts.push(Point::new(from.span.1, from.at.y));
+        }
         pts.extend_from_slice(bends);
+        if to.span.0 < to.at.x {
+            pts.push(Point::new(to.span.0, to.at.y));
+        }
         pts.push(to.at);
         return pts;
     }
-    let mut pts = vec![from.at];
-    // Out of the source, over or under it, whichever side the route continues on.
+    // Out of the source, over or under its column, whichever side the route goes on.
     if let Some((node, r)) = from.on {
         let next_y = bends.first().map_or(to.at.y, |p| p.y);
         let below = next_y > r.y + r.h / 2.0;
-        let out_x = r.x + r.w + lanes.next(node, true, true, from.at.y) - LANE0 + STUB;
+        let out_x = from.span.1 + lanes.next(node, true, true, from.at.y) - LANE0 + STUB;
         let lane = lanes.next(node, below, false, from.at.y);
         let y = if below { r.y + r.h + lane } else { r.y - lane };
         pts.push(Point::new(out_x, from.at.y));
         pts.push(Point::new(out_x, y));
-        pts.push(Point::new(r.x - STUB, y));
+        pts.push(Point::new(from.span.0 - STUB, y));
     }
     pts.extend_from_slice(bends);
     // Over or under the destination, and down (or up) into its port from the left.
@@ -87,8 +98,8 @@ pub fn route(from: End, to: End, bends: &[Point], lanes: &mut Lanes) -> Vec<Poin
         let below = prev_y > r.y + r.h / 2.0;
         let lane = lanes.next(node, below, false, to.at.y);
         let y = if below { r.y + r.h + lane } else { r.y - lane };
-        let in_x = r.x - (lanes.next(node, false, true, to.at.y) - LANE0 + STUB);
-        pts.push(Point::new(r.x + r.w + STUB, y));
+        let in_x = to.span.0 - (lanes.next(node, false, true, to.at.y) - LANE0 + STUB);
+        pts.push(Point::new(to.span.1 + STUB, y));
         pts.push(Point::new(in_x, y));
         pts.push(Point::new(in_x, to.at.y));
     }
@@ -122,6 +133,14 @@ pub fn columns(rects: &[Rect]) -> Vec<Column> {
     cols
 }
 
+/// Left and right edge of the column that box `r` stands in.
+pub fn span_of(r: &Rect, cols: &[Column]) -> (f64, f64) {
+    let centre = r.x + r.w / 2.0;
+    cols.iter()
+        .find(|c| (c.centre - centre).abs() < 0.5)
+        .map_or((r.x, r.right()), |c| (c.centre - c.half, c.centre + c.half))
+}
+
 /// `bends` with every bend that sits on a column's centre line stretched into a level
 /// run across the column's full width, so that a wire only changes height in the gaps
 /// between columns and never through a box. `leftwards`: the bends run right to left.
@@ -141,12 +160,20 @@ pub fn through_columns(bends: &[Point], cols: &[Column], leftwards: bool) -> Vec
     out
 }
 
-/// The points of a wire from output `from` of box `r` (node `node`) into its own
-/// input `to`: out to the right, under the box, and in from the left.
-pub fn self_loop(node: usize, r: Rect, from: Point, to: Point, lanes: &mut Lanes) -> Vec<Point> {
+/// The points of a wire from output `from` of box `r` (node `node`, in a column of
+/// edges `span`) into its own input `to`: out to the right, under the column, and in
+/// from the left.
+pub fn self_loop(
+    node: usize,
+    r: Rect,
+    span: (f64, f64),
+    from: Point,
+    to: Point,
+    lanes: &mut Lanes,
+) -> Vec<Point> {
     let y = r.y + r.h + lanes.next(node, true, false, from.y);
-    let out_x = r.x + r.w + lanes.next(node, true, true, from.y) - LANE0 + STUB;
-    let in_x = r.x - (lanes.next(node, false, true, to.y) - LANE0 + STUB);
+    let out_x = span.1 + lanes.next(node, true, true, from.y) - LANE0 + STUB;
+    let in_x = span.0 - (lanes.next(node, false, true, to.y) - LANE0 + STUB);
     vec![
         from,
         Point::new(out_x, from.y),
@@ -171,6 +198,7 @@ mod tests {
         End {
             at: Point::new(x, y + 15.0),
             on: Some((node, r)),
+            span: (x, x + 40.0),
         }
     }
 
@@ -179,10 +207,12 @@ mod tests {
         let a = End {
             at: Point::new(0.0, 0.0),
             on: None,
+            span: (0.0, 0.0),
         };
         let b = End {
             at: Point::new(100.0, 20.0),
             on: None,
+            span: (100.0, 100.0),
         };
         let pts = route(a, b, &[Point::new(50.0, 10.0)], &mut Lanes::default());
         assert_eq!(

@@ -118,18 +118,23 @@ fn assert_readable(view: &View, scene: &Scene) {
     let mut tree = Vec::new();
     instances(&view.root, &mut tree);
     assert_eq!(tree.len(), scene.clusters.len());
-    for (path, members) in &tree {
-        let title = path.rsplit('.').next().unwrap_or(path);
-        let c = scene
-            .clusters
-            .iter()
-            .find(|c| c.title.starts_with(&format!("{title} (")))
-            .unwrap_or_else(|| panic!("no box for {path}"));
+    let boxes: Vec<(Rect, &Vec<usize>)> = tree
+        .iter()
+        .map(|(path, members)| {
+            let c = scene
+                .clusters
+                .iter()
+                .find(|c| &c.path == path)
+                .unwrap_or_else(|| panic!("no box for {path}"));
+            (c.rect, members)
+        })
+        .collect();
+    for ((path, _), (rect, members)) in tree.iter().zip(&boxes) {
         for (b, r) in scene.blocks.iter().enumerate() {
             if members.contains(&b) {
-                assert!(c.rect.contains(r), "{} outside {path}", view.blocks[b].path);
+                assert!(rect.contains(r), "{} outside {path}", view.blocks[b].path);
             } else {
-                assert!(!c.rect.overlaps(r), "{} inside {path}", view.blocks[b].path);
+                assert!(!rect.overlaps(r), "{} inside {path}", view.blocks[b].path);
             }
         }
     }
@@ -148,7 +153,18 @@ fn assert_readable(view: &View, scene: &Scene) {
             Point::new(d.x, d.y + metrics::port_y(w.dst_port)),
             "{name}"
         );
+        // A wire only passes through the instances it comes out of or goes into.
+        let foreign: Vec<Rect> = boxes
+            .iter()
+            .filter(|(_, m)| !m.contains(&w.src) && !m.contains(&w.dst))
+            .map(|(r, _)| *r)
+            .collect();
         for q in samples(&path.points) {
+            assert!(
+                !foreign.iter().any(|r| r.holds(q)),
+                "wire {name} from {} crosses an instance it is not part of at {q:?}",
+                view.blocks[w.src].path
+            );
             for (b, r) in scene.blocks.iter().enumerate() {
                 let inner = Rect {
                     x: r.x + 1.0,

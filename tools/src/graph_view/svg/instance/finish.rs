@@ -7,7 +7,7 @@ use super::super::geom::{Point, Rect};
 use super::super::layout::ClusterBox;
 use super::super::level::Placement;
 use super::super::metrics::{self, TITLE_BAND, TITLE_SIZE};
-use super::super::route::{self, End, Lanes};
+use super::super::route::{self, Column, End, Lanes};
 use super::{max_right, min_left, Level, Member, Node, Piece, Placed, CLUSTER_PAD, MARGIN};
 
 impl Level<'_> {
@@ -98,6 +98,7 @@ impl Level<'_> {
                     inner.shift(r.x, r.y);
                     out.clusters.push(ClusterBox {
                         rect: r,
+                        path: sub.path.clone(),
                         title: sub.title.clone(),
                         depth: self.depth + 1,
                     });
@@ -138,8 +139,8 @@ impl Level<'_> {
         let cols = route::columns(rects);
         let mut routes: Vec<(Vec<Point>, bool)> = Vec::with_capacity(self.edges.len());
         for (k, e) in self.edges.iter().enumerate() {
-            let from = self.end(e.from, e.from_y, true, rects, &border);
-            let to = self.end(e.to, e.to_y, false, rects, &border);
+            let from = self.end(e.from, e.from_y, true, rects, &cols, &border);
+            let to = self.end(e.to, e.to_y, false, rects, &cols, &border);
             let mut bends = Vec::new();
             // A border point is joined to where the layout put its entry or exit.
             if border[e.from].is_some() {
@@ -158,21 +159,35 @@ impl Level<'_> {
             let r = rects[m];
             let from = Point::new(r.right(), r.y + metrics::port_y(w.src_port));
             let to = Point::new(r.x, r.y + metrics::port_y(w.dst_port));
-            routes.push((route::self_loop(m, r, from, to, &mut lanes), true));
+            let span = route::span_of(&r, &cols);
+            routes.push((route::self_loop(m, r, span, from, to, &mut lanes), true));
         }
         routes
     }
 
     /// The end of an edge at node `n`, at port height `y` (`out`: its right side).
-    fn end(&self, n: usize, y: f64, out: bool, rects: &[Rect], border: &[Option<Point>]) -> End {
+    fn end(
+        &self,
+        n: usize,
+        y: f64,
+        out: bool,
+        rects: &[Rect],
+        cols: &[Column],
+        border: &[Option<Point>],
+    ) -> End {
         match border[n] {
-            Some(at) => End { at, on: None },
+            Some(at) => End {
+                at,
+                on: None,
+                span: (at.x, at.x),
+            },
             None => {
                 let r = rects[n];
                 let x = if out { r.right() } else { r.x };
                 End {
                     at: Point::new(x, r.y + y),
                     on: Some((n, r)),
+                    span: route::span_of(&r, cols),
                 }
             }
         }
