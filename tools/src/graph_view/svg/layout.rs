@@ -54,7 +54,7 @@ pub struct Scene {
 /// Lays out `view`.
 pub fn layout(view: &View) -> Scene {
     if view.blocks.is_empty() {
-        // Nothing to lay out (dagre needs at least one node to size a drawing).
+        // Nothing to place: an empty level has no extent to frame.
         return Scene {
             width: 200.0,
             height: 24.0,

@@ -268,3 +268,18 @@ fn the_demo_servo_feeds_back_only_the_motor_angle() {
     // The motor's angle is the one measurement fed back (into error.u2).
     assert_eq!(feedback, ["motor -> error.u2"]);
 }
+
+#[test]
+fn an_empty_diagram_is_an_empty_picture() {
+    let plan = ferrolink_graph::compile_str(
+        "version: 1\nsim: { dt: 0.01, stop: 1 }\nblocks: []\n",
+        "empty.yaml",
+        std::path::Path::new("."),
+        &[],
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let svg = render(&View::new(&plan));
+    let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{e}\n{svg}"));
+    assert_eq!(of_class(&doc, "block").len(), 0);
+    assert_eq!(of_class(&doc, "legend").len(), 1);
+}

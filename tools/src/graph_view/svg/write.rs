@@ -3,8 +3,8 @@
 
 use std::fmt::Write as _;
 
-use super::super::model::{Look, View};
-use super::geom::Point;
+use super::super::model::{BlockView, Look, View};
+use super::geom::{Point, Rect};
 use super::layout::Scene;
 use super::metrics::{self, ID_SIZE, PAD, SMALL_SIZE, TITLE_SIZE};
 
@@ -103,7 +103,7 @@ fn marker(id: &str, colour: &str) -> String {
 }
 
 /// Writes the box of block `b` at `r`: id, kind, and its port names on their sides.
-fn block(s: &mut String, b: &super::super::model::BlockView, r: &super::geom::Rect) {
+fn block(s: &mut String, b: &BlockView, r: &Rect) {
     let style = match b.look {
         Look::Discrete => " stroke-dasharray=\"5 3\"",
         Look::Stateful => " stroke-width=\"2\"",
