@@ -91,3 +91,19 @@ connections:
 log:
   every: 10
   pose: { position: quad.pos, attitude: quad.att }
+# What `ferrolink report` and `run`'s summary measure (diagrams/README.md, "Report"):
+# the same roles as the paper's diagrams, less the observers' estimates (a PID has none).
+report:
+  ascent: 20
+  position: quad.pos
+  reference: traj.pos
+  velocity: quad.vel
+  attitude: quad.att
+  attitude_reference: att_des.y
+  disturbance: dist.y
+  control: quad.u
+  rotor_speed: mix.omega
+  rotor_thrust: power.thrust
+  rotor_torque: power.torque
+  power: power.power
+  saturated: mix.saturated

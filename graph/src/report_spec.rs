@@ -317,7 +317,8 @@ pub struct ReportElement {
     pub elem: usize,
     /// Index in the signal buffer.
     pub signal: usize,
-    /// The port's element label (`x`, `T1`), or `name` when the port has none.
+    /// The port's element label (`x`, `T1`); `name` when the port has none, or when
+    /// the labels of the role's elements are not all different.
     pub label: String,
     /// Unit of the port (may be empty).
     pub unit: String,

@@ -7,10 +7,13 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 use ferrolink_graph::mcap_log::{McapRecorder, RunInfo};
-use ferrolink_graph::recorder::{NullRecorder, Recorder};
+use ferrolink_graph::recorder::{NullRecorder, Recorder, Tee};
 use ferrolink_graph::{RunOptions, Simulator, Status};
 
 use crate::progress::Progress;
+use crate::report::metrics::Metrics;
+use crate::report::recorder::ReportRecorder;
+use crate::report::summary::summary as report_summary;
 
 /// How many final values the summary prints before eliding the rest.
 const MAX_FINAL_LINES: usize = 40;
@@ -51,10 +54,18 @@ pub fn run(
             },
         )
     });
+    // With a `report:` section, the report's signals are kept in memory for the summary.
+    let mut summary = plan.report.as_ref().map(ReportRecorder::new);
     let mut null = NullRecorder;
-    let rec: &mut dyn Recorder = match mcap.as_mut() {
-        Some(m) => m,
-        None => &mut null,
+    let mut tee;
+    let rec: &mut dyn Recorder = match (mcap.as_mut(), summary.as_mut()) {
+        (Some(m), Some(s)) => {
+            tee = Tee { a: m, b: s };
+            &mut tee
+        }
+        (Some(m), None) => m,
+        (None, Some(s)) => s,
+        (None, None) => &mut null,
     };
     let outcome = sim.run(
         rec,
@@ -86,6 +97,17 @@ pub fn run(
                     );
                 }
                 print_final_values(&plan, sim.signals());
+                if let Some(rec) = &summary {
+                    let name = file.file_stem().map_or_else(
+                        || file.display().to_string(),
+                        |s| s.to_string_lossy().into_owned(),
+                    );
+                    let m = Metrics::compute(&rec.run_data(&plan, &name, &outcome));
+                    println!("{}", report_summary(&m));
+                    if let Some(p) = out {
+                        println!("full tables: ferrolink report {} --out DIR", p.display());
+                    }
+                }
             }
             crate::OK
         }

@@ -7,12 +7,11 @@ mod cmd_check;
 mod cmd_export;
 mod cmd_graph;
 mod cmd_inspect;
+mod cmd_report;
 mod cmd_rerun;
 mod cmd_run;
 mod cmd_test;
 mod progress;
-// Used by `ferrolink report` (next commit) and by `sweep`.
-#[allow(dead_code)]
 mod report;
 mod test_expect;
 
@@ -62,6 +61,18 @@ enum Command {
         /// The folder to write the CSV files to.
         #[arg(long, value_name = "DIR")]
         csv: PathBuf,
+    },
+    /// Tabulate a logged run's metrics (tracking and estimation RMSE, effort, rotors) as
+    /// DIR/report.md and DIR/report.json, optionally side by side with another run.
+    Report {
+        /// The log (its diagram must have a `report:` section).
+        file: PathBuf,
+        /// A second log to compare with.
+        #[arg(long, value_name = "OTHER.mcap")]
+        vs: Option<PathBuf>,
+        /// The folder to write the report to.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
     },
     /// Rebuild a run from its log's attachments, run it again, and compare the logs.
     Rerun {
@@ -120,6 +131,7 @@ fn main() -> ExitCode {
         Command::Inspect { file } => cmd_inspect::inspect(&file),
         Command::Export { file, csv } => cmd_export::export(&file, &csv),
         Command::Rerun { file, out } => cmd_rerun::rerun(&file, out.as_deref()),
+        Command::Report { file, vs, out } => cmd_report::report(&file, vs.as_deref(), &out),
         Command::Check {
             files,
             set,

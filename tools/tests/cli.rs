@@ -133,3 +133,151 @@ fn rerun_notices_a_different_log() {
     let rerun = ferrolink(&["rerun", &log]);
     assert_ne!(rerun.status.code(), Some(0), "{}", text(&rerun));
 }
+
+/// Column `name` of a CSV written by `ferrolink export`, keyed by the exact `t` text.
+fn csv_column(path: &str, name: &str) -> Vec<(String, f64)> {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = header
+        .iter()
+        .position(|h| *h == name)
+        .unwrap_or_else(|| panic!("{path} has no column {name}: {header:?}"));
+    lines
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            (cells[0].to_string(), cells[col].parse().unwrap())
+        })
+        .collect()
+}
+
+/// Position RMSE after `ascent` s per axis, from the exported CSVs of a log alone.
+fn rmse_from_csv(dir: &str, ascent: f64) -> Vec<f64> {
+    ["x", "y", "z"]
+        .iter()
+        .map(|axis| {
+            let pos = csv_column(&format!("{dir}/quad.csv"), &format!("pos.{axis}"));
+            let reference: std::collections::HashMap<String, f64> =
+                csv_column(&format!("{dir}/traj.csv"), &format!("pos.{axis}"))
+                    .into_iter()
+                    .collect();
+            let errors: Vec<f64> = pos
+                .iter()
+                .filter(|(t, _)| t.parse::<f64>().unwrap() >= ascent)
+                .map(|(t, p)| p - reference[t])
+                .collect();
+            assert!(
+                errors.len() > 400,
+                "{} samples after the ascent",
+                errors.len()
+            );
+            (errors.iter().map(|e| e * e).sum::<f64>() / errors.len() as f64).sqrt()
+        })
+        .collect()
+}
+
+#[test]
+fn report_tabulates_two_flights_with_the_numbers_their_logs_hold() {
+    let mut logs = Vec::new();
+    for (diagram, name) in [
+        ("diagrams/paper_lissajous.yaml", "paper.mcap"),
+        ("diagrams/baseline_lissajous.yaml", "baseline.mcap"),
+    ] {
+        let log = tmp(name);
+        let run = ferrolink(&["run", diagram, "--stop", "25", "--out", &log]);
+        assert_eq!(run.status.code(), Some(0), "{}", text(&run));
+        let out = text(&run);
+        assert!(
+            out.contains("report (RMSE after the 20 s ascent; whole flight in parentheses):")
+                && out.contains("  position: x ")
+                && out.contains("peak rotor speed"),
+            "the run prints the report summary: {out}"
+        );
+        logs.push(log);
+    }
+    let dir = tmp("report");
+    let report = ferrolink(&["report", &logs[0], "--vs", &logs[1], "--out", &dir]);
+    assert_eq!(report.status.code(), Some(0), "{}", text(&report));
+    let md = std::fs::read_to_string(PathBuf::from(&dir).join("report.md")).unwrap();
+    assert!(
+        md.starts_with("# ferrolink report: paper vs baseline\n"),
+        "{md}"
+    );
+    for section in [
+        "## Position tracking RMSE (m)",
+        "## Attitude tracking RMSE (rad)",
+        "## Position estimation RMSE",
+        "## Disturbance estimation RMSE",
+        "## Control effort",
+        "peak rotor speed (rad/s)",
+        "time with an actuator saturated (s)",
+    ] {
+        assert!(md.contains(section), "no `{section}` in report.md:\n{md}");
+    }
+    let json: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(PathBuf::from(&dir).join("report.json")).unwrap(),
+    )
+    .unwrap();
+    // The JSON's RMSE equals one computed here from the CSV export of each log.
+    for (key, log) in [("run", &logs[0]), ("vs", &logs[1])] {
+        let csv = tmp(&format!("csv-{key}"));
+        let export = ferrolink(&["export", log, "--csv", &csv]);
+        assert_eq!(export.status.code(), Some(0), "{}", text(&export));
+        let want = rmse_from_csv(&csv, 20.0);
+        let got: Vec<f64> = json[key]["position"]["after_ascent"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        assert_eq!(got.len(), 3);
+        for (g, w) in got.iter().zip(&want) {
+            assert!(
+                (g - w).abs() <= 1e-12 * w.max(1e-3),
+                "{key}: {got:?} vs {want:?}"
+            );
+        }
+        assert_eq!(json[key]["diverged"], false, "{key}");
+        assert_eq!(json[key]["saturation_time"].as_f64(), Some(0.0), "{key}");
+    }
+    assert!(json["run"]["disturbance_estimate"]["whole"].is_array());
+    assert!(
+        json["vs"]["disturbance_estimate"].is_null(),
+        "a PID has no observers"
+    );
+}
+
+#[test]
+fn run_prints_the_summary_without_a_log_and_report_rejects_bad_logs() {
+    let run = ferrolink(&["run", "diagrams/baseline_lissajous.yaml", "--stop", "21"]);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run));
+    assert!(text(&run).contains("  position: x "), "{}", text(&run));
+    let quiet = ferrolink(&["run", "diagrams/demo_servo.yaml", "--stop", "1"]);
+    assert!(
+        !text(&quiet).contains("report ("),
+        "no summary without a `report:` section"
+    );
+
+    let dir = tmp("bad-report");
+    let plain = tmp("servo.mcap");
+    let run = ferrolink(&[
+        "run",
+        "diagrams/demo_servo.yaml",
+        "--stop",
+        "1",
+        "--out",
+        &plain,
+    ]);
+    assert_eq!(run.status.code(), Some(0), "{}", text(&run));
+    let junk = tmp("junk.mcap");
+    std::fs::write(&junk, b"no mcap here").unwrap();
+    for (log, says) in [
+        (plain.as_str(), "has no `report` record"),
+        (junk.as_str(), "is not a valid MCAP file"),
+        ("nosuch.mcap", "cannot read nosuch.mcap"),
+    ] {
+        let r = ferrolink(&["report", log, "--out", &dir]);
+        assert_eq!(r.status.code(), Some(2), "{log}: {}", text(&r));
+        assert!(text(&r).contains(says), "{log}: {}", text(&r));
+    }
+}

@@ -52,6 +52,14 @@ pub fn resolve(
                 }
             }
         }
+        // Labels tell elements apart in tables and legends: when the ports' labels do
+        // not (six disturbance blocks each label their output `d`), use the names.
+        let unique: BTreeSet<&str> = elements.iter().map(|e| e.label.as_str()).collect();
+        if unique.len() < elements.len() {
+            for e in &mut elements {
+                e.label = e.name.clone();
+            }
+        }
         roles.insert(rs.role, elements);
     }
     for rs in &spec.roles {

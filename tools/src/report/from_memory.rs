@@ -22,6 +22,9 @@ pub fn status_text(status: &Status) -> String {
     }
 }
 
+// The entry points of `sweep`, which runs its cases in memory; until it lands only the
+// tests call them.
+#[allow(dead_code)]
 impl RunData {
     /// The report's signals of `plan` recorded by `rec`. Each element is sampled as the
     /// log would sample it (its block's log rate) when the recorder's rate divides that

@@ -5,9 +5,14 @@
 //! run records that mapping in the log, so a log is reported without its diagram.
 
 pub mod data;
+pub mod format;
 pub mod from_log;
 pub mod from_memory;
+pub mod json;
+pub mod markdown;
 pub mod metrics;
+pub mod recorder;
+pub mod summary;
 
 #[cfg(test)]
 mod tests;

@@ -23,6 +23,7 @@ U_φ = b l (ω4² − ω2²)
 U_θ = b l (ω3² − ω1²)
 U_ψ = d (ω2² + ω4² − ω1² − ω3²)
 power = Σ d |ωi|³
+torque_i = d ωi²                                   (drag torque of rotor i)
 ```
 
 `power` is the total aerodynamic (shaft) power the rotors absorb: each rotor's drag
@@ -35,8 +36,12 @@ efficiency) and not the induced power of momentum theory.
 | thrust | out | 4     | rotor thrusts b ωi² (N)                 |
 | u      | out | 4     | U_p (N), U_φ, U_θ, U_ψ (N m) by eq. (4) |
 | power  | out | 1     | total aerodynamic power (W), as above   |
+| torque | out | 4     | drag torque of each rotor d ωi² (N m)   |
 
-Feedthrough: omega -> thrust, u, power. Sample time: continuous (or the diagram's
+`torque` is the magnitude of each rotor's reaction torque; its sign in U_ψ is the
+rotor's spin direction (eq. 4).
+
+Feedthrough: omega -> thrust, u, power, torque. Sample time: continuous (or the diagram's
 `sample_time`)."#
     };
 }
@@ -76,6 +81,7 @@ impl FromParams for RotorForces {
             .output_with("thrust", 4, &["T1", "T2", "T3", "T4"], "N")
             .output_with("u", 4, &U_LABELS, "N, N m")
             .output_with("power", 1, &[], "W")
+            .output_with("torque", 4, &["Q1", "Q2", "Q3", "Q4"], "N m")
             .feedthrough_all()
             .sample_time(cx.sample_time_or(SampleTime::Continuous));
         Ok(RotorForces { spec, b, d, l })
@@ -96,6 +102,9 @@ impl Block for RotorForces {
             .copy_from_slice(&eq4(self.b, self.d, self.l, omega));
         let power: f64 = omega.iter().map(|w| self.d * w.abs().powi(3)).sum();
         y.set(2, power);
+        for (q, w) in y.port(3).iter_mut().zip(omega) {
+            *q = self.d * w * w;
+        }
     }
 }
 
@@ -109,7 +118,7 @@ mod tests {
     #[test]
     fn feedthrough_from_omega_to_everything() {
         let h = Harness::of_kind("rotor_forces", "").unwrap();
-        for o in ["thrust", "u", "power"] {
+        for o in ["thrust", "u", "power", "torque"] {
             assert!(h.feedthrough("omega", o), "{o}");
         }
         assert_eq!(h.spec().n_continuous(), 0);
@@ -136,6 +145,12 @@ mod tests {
         );
         // 700³ + 710³ + 690³ + 720³ = 343e6 + 357.911e6 + 328.509e6 + 373.248e6.
         assert_relative_eq!(h.output("power")[0], d * 1402.668e6, max_relative = 1e-12);
+        // Drag torques d ωi²; yaw torque U_ψ is their signed sum, ω2, ω4 against ω1, ω3.
+        let q = h.output("torque");
+        for (qi, w2) in q.iter().zip([490000.0, 504100.0, 476100.0, 518400.0]) {
+            assert_relative_eq!(*qi, d * w2, max_relative = 1e-14);
+        }
+        assert_relative_eq!(u[3], q[1] + q[3] - q[0] - q[2], max_relative = 1e-12);
         // Power is even in ω (drag opposes the spin either way).
         h.set_input("omega", &[-700.0, 710.0, -690.0, 720.0]);
         assert_relative_eq!(h.output("power")[0], d * 1402.668e6, max_relative = 1e-12);

@@ -1,0 +1,123 @@
+//! A recorder of the report's signals only, for `ferrolink run`'s summary: each
+//! element at its block's log rate, as the log would hold it, in buffers allocated
+//! before the run (a 180 s flight of the paper's diagram is about 6 MB).
+
+use std::collections::BTreeMap;
+
+use ferrolink_graph::recorder::{RecordError, Recorder};
+use ferrolink_graph::report_spec::{ReportPlan, Role};
+use ferrolink_graph::{Outcome, Plan};
+
+use super::data::{RunData, Trace};
+use super::from_memory::{status_text, step_time};
+
+/// The elements logged at one rate.
+struct Group {
+    every: u64,
+    steps: Vec<u64>,
+    /// (signal-buffer index, samples) per element.
+    elements: Vec<(usize, Vec<f64>)>,
+}
+
+/// Records the elements of a [`ReportPlan`].
+pub struct ReportRecorder {
+    report: ReportPlan,
+    groups: Vec<Group>,
+    /// Per role element, in role order: (group, index in the group).
+    slots: Vec<(usize, usize)>,
+}
+
+impl ReportRecorder {
+    /// A recorder of `report`'s elements.
+    pub fn new(report: &ReportPlan) -> Self {
+        let mut groups: Vec<Group> = Vec::new();
+        let mut slots = Vec::new();
+        for (_, e) in report.elements() {
+            let g = match groups.iter().position(|g| g.every == e.every) {
+                Some(g) => g,
+                None => {
+                    groups.push(Group {
+                        every: e.every,
+                        steps: Vec::new(),
+                        elements: Vec::new(),
+                    });
+                    groups.len() - 1
+                }
+            };
+            groups[g].elements.push((e.signal, Vec::new()));
+            slots.push((g, groups[g].elements.len() - 1));
+        }
+        ReportRecorder {
+            report: report.clone(),
+            groups,
+            slots,
+        }
+    }
+
+    /// The recorded run, named `name`, with the outcome's status.
+    pub fn run_data(&self, plan: &Plan, name: &str, outcome: &Outcome) -> RunData {
+        let mut roles: BTreeMap<Role, Vec<Trace>> = BTreeMap::new();
+        let mut stop: f64 = 0.0;
+        for ((role, e), &(g, i)) in self.report.elements().zip(&self.slots) {
+            let group = &self.groups[g];
+            let t: Vec<f64> = group
+                .steps
+                .iter()
+                .map(|&k| step_time(k, plan.sim.dt))
+                .collect();
+            stop = stop.max(t.last().copied().unwrap_or(0.0));
+            roles.entry(role).or_default().push(Trace {
+                name: e.name.clone(),
+                label: e.label.clone(),
+                unit: e.unit.clone(),
+                t,
+                v: group.elements[i].1.clone(),
+            });
+        }
+        RunData {
+            name: name.to_string(),
+            diagram: plan.sources.files()[0].display.clone(),
+            status: status_text(&outcome.status),
+            stop,
+            ascent: self.report.ascent,
+            roles,
+        }
+    }
+}
+
+impl Recorder for ReportRecorder {
+    fn begin(&mut self, plan: &Plan) -> Result<(), RecordError> {
+        for g in &mut self.groups {
+            let n = (plan.stop_steps / g.every + 1) as usize;
+            g.steps.reserve(n);
+            for (_, v) in &mut g.elements {
+                v.reserve(n);
+            }
+        }
+        Ok(())
+    }
+
+    fn every(&self) -> Option<u64> {
+        self.groups.iter().map(|g| g.every).reduce(gcd)
+    }
+
+    fn record(&mut self, _: &Plan, step: u64, signals: &[f64]) -> Result<(), RecordError> {
+        for g in &mut self.groups {
+            if step % g.every == 0 {
+                g.steps.push(step);
+                for (i, v) in &mut g.elements {
+                    v.push(signals[*i]);
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn gcd(a: u64, b: u64) -> u64 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}

@@ -1,0 +1,106 @@
+//! The few lines `ferrolink run` prints after a run whose diagram has a `report:`
+//! section: tracking RMSE after the ascent and over the whole flight, rotors.
+
+use super::format::num;
+use super::metrics::{AxisRmse, Metrics};
+
+/// The summary of `m`, one line per quantity; positions in cm, angles in degrees.
+pub fn summary(m: &Metrics) -> String {
+    let mut lines = vec![format!(
+        "report (RMSE after the {} s ascent; whole flight in parentheses):",
+        m.ascent
+    )];
+    let axes = |r: &AxisRmse, scale: f64, unit: &str| -> String {
+        r.labels
+            .iter()
+            .enumerate()
+            .map(|(i, l)| {
+                let at = |v: &[f64]| v.get(i).map_or(f64::NAN, |x| x * scale);
+                format!(
+                    "{l} {} {unit} ({})",
+                    num(at(&r.after_ascent)),
+                    num(at(&r.whole))
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    if let Some(p) = &m.position {
+        lines.push(format!("  position: {}", axes(p, 100.0, "cm")));
+    }
+    if let Some(a) = &m.attitude {
+        lines.push(format!(
+            "  attitude: {}",
+            axes(a, 180.0 / std::f64::consts::PI, "deg")
+        ));
+    }
+    if let Some(p) = &m.position_estimate {
+        lines.push(format!("  position estimate: {}", axes(p, 100.0, "cm")));
+    }
+    let mut rotors = Vec::new();
+    if let Some(w) = m.peak_rotor_speed {
+        rotors.push(format!("peak rotor speed {} rad/s", num(w)));
+    }
+    if let Some(s) = m.saturation_time {
+        rotors.push(format!("saturated {} s", num(s)));
+    }
+    if let Some(t) = m.max_tilt {
+        rotors.push(format!("max tilt {} deg", num(t.to_degrees())));
+    }
+    if let Some(e) = m.energy {
+        rotors.push(format!("energy {} J", num(e)));
+    }
+    if !rotors.is_empty() {
+        lines.push(format!("  {}", rotors.join(", ")));
+    }
+    if m.diverged {
+        lines.push(format!("  DIVERGED ({})", m.status));
+    }
+    lines.join("\n")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn positions_in_cm_angles_in_degrees() {
+        let m = Metrics {
+            name: "a".into(),
+            status: "completed".into(),
+            diverged: false,
+            ascent: 20.0,
+            position: Some(AxisRmse {
+                labels: vec!["x".into(), "y".into()],
+                whole: vec![0.5, 0.25],
+                after_ascent: vec![0.02612, 0.004],
+            }),
+            attitude: Some(AxisRmse {
+                labels: vec!["phi".into()],
+                whole: vec![std::f64::consts::PI / 180.0],
+                after_ascent: vec![f64::NAN],
+            }),
+            position_estimate: None,
+            velocity_estimate: None,
+            attitude_estimate: None,
+            disturbance_estimate: None,
+            peak_rotor_speed: Some(812.34),
+            saturation_time: Some(0.0),
+            control_rms: None,
+            energy: None,
+            max_tilt: Some(0.1),
+        };
+        let s = summary(&m);
+        assert!(s.starts_with("report (RMSE after the 20 s ascent"), "{s}");
+        assert!(
+            s.contains("  position: x 2.612 cm (50.00), y 0.4000 cm (25.00)\n"),
+            "{s}"
+        );
+        assert!(s.contains("  attitude: phi n/a deg (1.000)\n"), "{s}");
+        assert!(
+            s.contains("peak rotor speed 812.3 rad/s, saturated 0 s, max tilt 5.730 deg"),
+            "{s}"
+        );
+        assert!(!s.contains("DIVERGED"));
+    }
+}
