@@ -11,6 +11,9 @@ mod cmd_rerun;
 mod cmd_run;
 mod cmd_test;
 mod progress;
+// Nothing calls the report yet: the `report` command is built on another branch.
+#[allow(dead_code)]
+mod report;
 mod test_expect;
 
 use std::path::PathBuf;

@@ -5,4 +5,6 @@
 //! run records that mapping in the log, so a log is reported without its diagram.
 
 pub mod data;
+pub mod figures;
+pub mod html;
 pub mod metrics;
