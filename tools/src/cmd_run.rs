@@ -96,7 +96,11 @@ pub fn run(
                         st.bytes as f64 / 1e6
                     );
                 }
-                print_final_values(&plan, sim.signals());
+                // A diagram with a `report:` section says what matters: its summary
+                // replaces the dump of every output's final value.
+                if summary.is_none() {
+                    print_final_values(&plan, sim.signals());
+                }
                 if let Some(rec) = &summary {
                     let name = file.file_stem().map_or_else(
                         || file.display().to_string(),

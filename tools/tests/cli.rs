@@ -269,6 +269,26 @@ fn report_tabulates_two_flights_with_the_numbers_their_logs_hold() {
     ] {
         assert!(md.contains(section), "no `{section}` in report.md:\n{md}");
     }
+    // The figures the paper shows, embedded in report.md and, as data URIs, in the one
+    // self-contained page.
+    let html = std::fs::read_to_string(PathBuf::from(&dir).join("index.html")).unwrap();
+    for fig in [
+        "fig04_trajectory_3d.png",
+        "fig05_phase_portraits.png",
+        "fig08_position_tracking.png",
+        "fig09_attitude_tracking.png",
+        "fig10_rmse.png",
+        "fig13_disturbance_position.png",
+        "fig14_disturbance_attitude.png",
+        "fig15_control_inputs.png",
+        "fig16_rotor_thrust_torque.png",
+        "fig17_power.png",
+    ] {
+        let png = std::fs::read(PathBuf::from(&dir).join(fig)).unwrap_or_default();
+        assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "{fig} is not a PNG");
+        assert!(md.contains(&format!("]({fig})")), "report.md does not embed {fig}");
+    }
+    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 11, "index.html");
     let json: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(PathBuf::from(&dir).join("report.json")).unwrap(),
     )

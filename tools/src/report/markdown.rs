@@ -2,20 +2,9 @@
 
 use std::fmt::Write;
 
+use super::figures::Figure;
 use super::format::{num, ratio};
 use super::metrics::{AxisRmse, Metrics};
-
-/// A figure to embed as `![title](file)` with its caption (the figures themselves are
-/// written by `report::figures`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct FigureLink {
-    /// File name, relative to the report's folder.
-    pub file: String,
-    /// Title, the image's alt text.
-    pub title: String,
-    /// One-sentence caption printed under it.
-    pub caption: String,
-}
 
 /// Picks a per-axis metric.
 type AxisOf = fn(&Metrics) -> Option<&AxisRmse>;
@@ -23,7 +12,7 @@ type AxisOf = fn(&Metrics) -> Option<&AxisRmse>;
 type ScalarOf = fn(&Metrics) -> Option<f64>;
 
 /// The whole `report.md` of run `a`, against run `b` when given.
-pub fn render(a: &Metrics, b: Option<&Metrics>, figures: &[FigureLink]) -> String {
+pub fn render(a: &Metrics, b: Option<&Metrics>, figures: &[Figure]) -> String {
     let mut s = String::new();
     let names: Vec<&str> = std::iter::once(a.name.as_str())
         .chain(b.map(|m| m.name.as_str()))
@@ -234,7 +223,7 @@ mod tests {
 
     #[test]
     fn one_run_has_its_tables_and_figures() {
-        let fig = FigureLink {
+        let fig = Figure {
             file: "position.svg".into(),
             title: "Position".into(),
             caption: "x, y, z against the reference.".into(),

@@ -5,9 +5,11 @@
 //! run records that mapping in the log, so a log is reported without its diagram.
 
 pub mod data;
+pub mod figures;
 pub mod format;
 pub mod from_log;
 pub mod from_memory;
+pub mod html;
 pub mod json;
 pub mod markdown;
 pub mod metrics;
