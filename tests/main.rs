@@ -3,8 +3,10 @@
 mod baseline;
 mod common;
 mod docs;
+mod flight;
 mod invalid_cases;
 mod mcap_log;
 mod paper_loop;
+mod robustness;
 mod runs;
 mod solvers;

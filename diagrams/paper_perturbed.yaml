@@ -1,0 +1,103 @@
+# Robustness variant: the paper's loop (paper_lissajous.yaml, Figure 3) with a vehicle
+# heavier and less agile than the controller believes. The one edit is the `quad` line:
+# mass 2.6 kg (+30 %) and inertias 0.00525 kg m^2 (+50 %), while every controller and
+# observer keeps the nominal Table 1 values: c = 1/I = 285.7 in the attitude axes, and
+# m = 2 kg in position_to_attitude (the thrust it asks for) and realised_acceleration
+# (what the position observers are told was realised).
+#
+# Why: the paper claims robustness to model uncertainty; here the uncertainty is
+# parametric and unknown to the controller. The thrust then buys 2/2.6 of the
+# acceleration the controller expects and a torque 2/3 of the angular acceleration;
+# the disturbance observers must absorb the difference as a disturbance.
+#
+# The same flight is paper_lissajous.yaml with --set quad.mass=2.6 --set quad.ix=0.00525
+# --set quad.iy=0.00525 --set quad.iz=0.00525. It is a file of its own so that the
+# variant is one command, is listed and tested next to the others, and its MCAP log's
+# attached source says what was flown without a command line to remember.
+#
+# Run:
+#   cargo run --release -p ferrolink-tools -- run diagrams/paper_perturbed.yaml --out perturbed.mcap
+# Measured (seed 0, 180 s, release; tests/robustness.rs `measure_full_flights`):
+#   position RMSE x / y / z over t > 20 s 0.010 / 0.0045 / 0.042 m
+#     (nominal plant: 0.026 / 0.0035 / 0.020 m);
+#   z flies 1.6-6.3 cm below the trajectory for the whole flight: the mass error is not
+#   fully rejected; x and y are not worse. Max |roll|, |pitch| 0.187 rad; peak rotor
+#   speed 970 rad/s at 0.69 s (the take-off, 30 rad/s below the limit; 775 rad/s after
+#   20 s); no rotor clamped, no position_to_attitude safeguard active.
+version: 1
+description: the paper controller (Figure 3), plant mass +30 % and inertia +50 % unknown to it, Lissajous, all disturbances
+sim: { dt: 0.001, stop: 180, solver: rk4, seed: 0 }
+blocks:
+  - { id: traj, kind: lissajous }            # section 4.1.1, paper defaults
+  # Table 1 is m = 2 kg, I = 0.0035 kg m^2; the controller below keeps those values.
+  - { id: quad, kind: quadrotor, params: { mass: 2.6, ix: 0.00525, iy: 0.00525, iz: 0.00525 } }
+  - { id: mix, kind: mixer }              # omega in [0, 1000] rad/s (S5)
+  - { id: p2a, kind: position_to_attitude }  # eqs. 73-74, safeguards of P4
+  - { id: acc, kind: realised_acceleration } # U = (U_p/m) R e3 - g e3 at the measured attitude (E10)
+  - { id: psi_des, kind: constant, params: { value: 0 } }   # ψ_des = 0 (P4, S5)
+  # Coupling f of eq. 7 (a_φ θ̇ ψ̇ etc.): exactly 0 with Table 1's equal inertias (ERRATA M4);
+  # the tiny gyroscopic term J_r/I·θ̇·Ω_r is left to the DOs. Also f = 0 for position.
+  - { id: coupling, kind: constant, params: { value: 0 } }
+  # Disturbances, section 4.1.2.
+  - { id: d_roll, kind: gaussian_disturbance }    # N(0, 1) rad/s², held 1 s (S4)
+  - { id: d_pitch, kind: uniform_disturbance }    # U(-0.25, 0.25) rad/s², held 1 s (S4)
+  - { id: d_yaw, kind: band_limited_noise }       # power 0.05, Ts = 1 s (S4)
+  - { id: d_x, kind: harmonic_disturbance }       # sin(0.1 t) m/s² (S1)
+  - { id: d_y, kind: step_disturbance }           # 1 m/s² after t_y = 10 s (S2)
+  - { id: d_z, kind: chirp_disturbance }          # 1 + 0.1 sin(chirp 0.1 -> 0.001 Hz) m/s² (S3)
+  # Position axes (ERRATA section 7, columns x, y, z).
+  - { id: x, kind: subsystem, file: subsystems/position_axis.yaml }
+  - id: y
+    kind: subsystem
+    file: subsystems/position_axis.yaml
+    params: { gamma11: 1.0e-3, alpha: 0.01, beta: 0.08, gamma: 15, eta: 30, c1: 2 }  # c1: Table 2 gives 0 (E8/E16)
+  - id: z
+    kind: subsystem
+    file: subsystems/position_axis.yaml
+    params: { gamma11: 1.0e-4, alpha: 0.001, beta: 0.02, gamma: 5, eta: 50, c1: 1 }
+  # Attitude axes (ERRATA section 7, columns roll, pitch, yaw); c = 1/I (E2).
+  - { id: roll, kind: subsystem, file: subsystems/attitude_axis.yaml, params: { c: 285.7142857142857, c1: 120, eta: 30 } }
+  - { id: pitch, kind: subsystem, file: subsystems/attitude_axis.yaml, params: { c: 285.7142857142857, c1: 100, eta: 20 } }
+  - { id: yaw, kind: subsystem, file: subsystems/attitude_axis.yaml, params: { c: 285.7142857142857, c1: 100, eta: 20 } }
+connections:
+  # plant
+  - mix.omega -> quad.omega
+  - d_roll.d -> quad.d[0]
+  - d_pitch.d -> quad.d[1]
+  - d_yaw.d -> quad.d[2]
+  - d_x.d -> quad.d[3]
+  - d_y.d -> quad.d[4]
+  - d_z.d -> quad.d[5]
+  # realised acceleration for the position observers (E10)
+  - quad.u[0] -> acc.thrust
+  - quad.att -> acc.att
+  # position loop
+  - traj.pos[0] -> x.r
+  - traj.pos[1] -> y.r
+  - traj.pos[2] -> z.r
+  - quad.pos[0] -> x.y
+  - quad.pos[1] -> y.y
+  - quad.pos[2] -> z.y
+  - acc.acc[0] -> x.U
+  - acc.acc[1] -> y.U
+  - acc.acc[2] -> z.U
+  - coupling.y -> x.f, y.f, z.f, roll.f, pitch.f, yaw.f
+  - x.U -> p2a.U_x
+  - y.U -> p2a.U_y
+  - z.U -> p2a.U_z
+  - psi_des.y -> p2a.psi, yaw.r
+  # attitude loop
+  - p2a.phi_des -> roll.r
+  - p2a.theta_des -> pitch.r
+  - quad.att[0] -> roll.y
+  - quad.att[1] -> pitch.y
+  - quad.att[2] -> yaw.y
+  - quad.u[1] -> roll.U
+  - quad.u[2] -> pitch.U
+  - quad.u[3] -> yaw.U
+  # mixer
+  - p2a.U_p -> mix.u[0]
+  - roll.U -> mix.u[1]
+  - pitch.U -> mix.u[2]
+  - yaw.U -> mix.u[3]
+log: { every: 10, pose: { position: quad.pos, attitude: quad.att } }
