@@ -7,6 +7,7 @@ mod flight;
 mod invalid_cases;
 mod mcap_log;
 mod paper_loop;
+mod rewiring;
 mod robustness;
 mod runs;
 mod solvers;
