@@ -3,8 +3,11 @@
 mod baseline;
 mod common;
 mod docs;
+mod flight;
 mod invalid_cases;
 mod mcap_log;
 mod paper_loop;
+mod rewiring;
+mod robustness;
 mod runs;
 mod solvers;
