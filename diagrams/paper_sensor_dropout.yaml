@@ -50,6 +50,7 @@ blocks:
   - { id: pos_sensor, kind: sensor, params: { width: 3, dropout: [30, 30.03] } }  # quad.pos -> x, y, z
   - { id: att_sensor, kind: sensor, params: { width: 3, dropout: [35, 35.3] } }   # quad.att -> roll, pitch, yaw, acc
   - { id: mix, kind: mixer }              # omega in [0, 1000] rad/s (S5)
+  - { id: power, kind: rotor_forces }     # per-rotor thrust and drag torque, power (for the report)
   - { id: p2a, kind: position_to_attitude }  # eqs. 73-74, safeguards of P4
   - { id: acc, kind: realised_acceleration } # U = (U_p/m) R e3 - g e3 at the measured attitude (E10)
   - { id: psi_des, kind: constant, params: { value: 0 } }   # ψ_des = 0 (P4, S5)
@@ -79,7 +80,7 @@ blocks:
   - { id: yaw, kind: subsystem, file: subsystems/attitude_axis.yaml, params: { c: 285.7142857142857, c1: 100, eta: 20 } }
 connections:
   # plant
-  - mix.omega -> quad.omega
+  - mix.omega -> quad.omega, power.omega
   - d_roll.d -> quad.d[0]
   - d_pitch.d -> quad.d[1]
   - d_yaw.d -> quad.d[2]
@@ -121,3 +122,21 @@ connections:
   - pitch.U -> mix.u[2]
   - yaw.U -> mix.u[3]
 log: { every: 10, pose: { position: quad.pos, attitude: quad.att } }
+report:
+  ascent: 20
+  position: quad.pos
+  reference: traj.pos
+  velocity: quad.vel
+  attitude: quad.att
+  attitude_reference: [p2a.phi_des, p2a.theta_des, psi_des.y]
+  position_estimate: [x.hgo.x1_hat, y.hgo.x1_hat, z.hgo.x1_hat]
+  velocity_estimate: [x.hgo.x2_hat, y.hgo.x2_hat, z.hgo.x2_hat]
+  attitude_estimate: [roll.hgo.x1_hat, pitch.hgo.x1_hat, yaw.hgo.x1_hat]
+  disturbance: [d_roll.d, d_pitch.d, d_yaw.d, d_x.d, d_y.d, d_z.d]
+  disturbance_estimate: [roll.dob.d_hat, pitch.dob.d_hat, yaw.dob.d_hat, x.dob.d_hat, y.dob.d_hat, z.dob.d_hat]
+  control: quad.u
+  rotor_speed: mix.omega
+  rotor_thrust: power.thrust
+  rotor_torque: power.torque
+  power: power.power
+  saturated: mix.saturated
