@@ -204,7 +204,8 @@ pub fn saturation_time(flags: &[Trace]) -> f64 {
         .windows(2)
         .filter(|w| w[0].1)
         .map(|w| w[1].0 - w[0].0)
-        .sum()
+        // Not `.sum()`: an empty f64 sum is -0.0, printed as "-0" in the tables.
+        .fold(0.0, |a, b| a + b)
 }
 
 /// True when the run did not complete, any signal is not finite, or the position left

@@ -118,6 +118,13 @@ fn a_flag_on_for_two_and_a_half_seconds_counts_two_and_a_half_seconds() {
 }
 
 #[test]
+fn a_flag_never_on_counts_plus_zero_not_minus_zero() {
+    let flag = trace("saturated", 101, 0.01, |_| 0.0);
+    let t = saturation_time(std::slice::from_ref(&flag));
+    assert!(t == 0.0 && t.is_sign_positive(), "{t}");
+}
+
+#[test]
 fn energy_is_the_trapezoid_integral_of_power() {
     // Trapezoids are exact for a linear power: ∫0^10 (2 + 3t) dt = 20 + 150.
     let p = trace("power", 1001, 0.01, |t| 2.0 + 3.0 * t);
