@@ -286,9 +286,16 @@ fn report_tabulates_two_flights_with_the_numbers_their_logs_hold() {
     ] {
         let png = std::fs::read(PathBuf::from(&dir).join(fig)).unwrap_or_default();
         assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "{fig} is not a PNG");
-        assert!(md.contains(&format!("]({fig})")), "report.md does not embed {fig}");
+        assert!(
+            md.contains(&format!("]({fig})")),
+            "report.md does not embed {fig}"
+        );
     }
-    assert_eq!(html.matches("src=\"data:image/png;base64,").count(), 11, "index.html");
+    assert_eq!(
+        html.matches("src=\"data:image/png;base64,").count(),
+        11,
+        "index.html"
+    );
     let json: serde_json::Value = serde_json::from_str(
         &std::fs::read_to_string(PathBuf::from(&dir).join("report.json")).unwrap(),
     )
