@@ -3,6 +3,8 @@
 mod baseline;
 mod common;
 mod docs;
+mod fused_matches;
+mod fused_paper;
 mod invalid_cases;
 mod mcap_log;
 mod paper_loop;
