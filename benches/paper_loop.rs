@@ -51,10 +51,15 @@ fn plan(stop: f64, log: Log) -> Plan {
 
 /// One framework run; wall seconds and the log's messages and bytes.
 fn framework(plan: &Plan, log: Log) -> (f64, u64, u64) {
-    let path = std::env::temp_dir().join(format!("ferrolink-bench-paper-{}.mcap", std::process::id()));
+    let path =
+        std::env::temp_dir().join(format!("ferrolink-bench-paper-{}.mcap", std::process::id()));
     let mut mcap = McapRecorder::new(&path, RunInfo::default());
     let mut null = NullRecorder;
-    let rec: &mut dyn Recorder = if log == Log::None { &mut null } else { &mut mcap };
+    let rec: &mut dyn Recorder = if log == Log::None {
+        &mut null
+    } else {
+        &mut mcap
+    };
     let t0 = Instant::now();
     let out = Simulator::new(plan).run(rec, RunOptions::default());
     let wall = t0.elapsed().as_secs_f64();
@@ -104,7 +109,10 @@ fn main() {
     let modes = [
         ("framework, no log (NullRecorder)", Some(Log::None)),
         ("framework, default MCAP log (100 Hz)", Some(Log::Default)),
-        ("framework, MCAP every signal every step", Some(Log::Everything)),
+        (
+            "framework, MCAP every signal every step",
+            Some(Log::Everything),
+        ),
         ("hand-fused loop", None),
     ];
     let plans: Vec<Option<Plan>> = modes

@@ -28,7 +28,10 @@ fn the_fused_loop_reproduces_the_framework_bit_for_bit() {
     for i in 0..4 {
         probes.push((format!("mix.omega[{i}]"), Box::new(move |_, o| o.omega[i])));
     }
-    for (i, name) in ["p2a.U_p", "p2a.phi_des", "p2a.theta_des"].iter().enumerate() {
+    for (i, name) in ["p2a.U_p", "p2a.phi_des", "p2a.theta_des"]
+        .iter()
+        .enumerate()
+    {
         probes.push((name.to_string(), Box::new(move |_, o| o.p2a[i])));
     }
     for (a, axis) in AXIS_NAMES.iter().enumerate() {
@@ -63,7 +66,12 @@ fn the_fused_loop_reproduces_the_framework_bit_for_bit() {
         }
     });
     assert_eq!(steps, p.stop_steps + 1);
-    assert_eq!(first_mismatch, None, "first mismatch of {} probes", probes.len());
+    assert_eq!(
+        first_mismatch,
+        None,
+        "first mismatch of {} probes",
+        probes.len()
+    );
     // The comparison is not vacuous: the vehicle left the ground and the
     // disturbances acted.
     assert!(fused.x[10] > 1.0, "z = {}", fused.x[10]);

@@ -273,7 +273,16 @@ impl Axis {
     /// output, `uu` the realised input, `f` the drift.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
-    fn derivatives(&self, s: &[f64], sig: &AxisSignals, r: f64, y: f64, uu: f64, f: f64, dx: &mut [f64]) {
+    fn derivatives(
+        &self,
+        s: &[f64],
+        sig: &AxisSignals,
+        r: f64,
+        y: f64,
+        uu: f64,
+        f: f64,
+        dx: &mut [f64],
+    ) {
         // commanded_filter: the same right-hand side as its outputs
         dx[0] = sig.z1_dot;
         dx[1] = sig.z2_dot;
@@ -535,7 +544,11 @@ impl Fused {
         ];
         // disturbances
         let d_x = self.harm_pi[0] * x[HARMONIC] + self.harm_pi[1] * x[HARMONIC + 1];
-        let d_y = if t > self.step_t { self.step_kappa } else { 0.0 };
+        let d_y = if t > self.step_t {
+            self.step_kappa
+        } else {
+            0.0
+        };
         let phase = TAU * (self.chirp_f0 * t + 0.5 * self.chirp_k * t * t);
         let d_z = self.chirp_v + self.chirp_kappa * phase.sin();
         let dist = [self.held[0], self.held[1], self.held[2], d_x, d_y, d_z];
@@ -564,11 +577,26 @@ impl Fused {
         // the axes: position fed the realised acceleration, attitude the realised torques
         let meas = [x[6], x[8], x[10], phi, theta, psi];
         let realised = [acc[0], acc[1], acc[2], uphi, utheta, upsi];
-        let refs = [pos_ref[0], pos_ref[1], pos_ref[2], phi_des, theta_des, self.psi_des];
+        let refs = [
+            pos_ref[0],
+            pos_ref[1],
+            pos_ref[2],
+            phi_des,
+            theta_des,
+            self.psi_des,
+        ];
         let sigs = [&sx, &sy, &sz, &sr, &sq, &sw];
         for i in 0..6 {
             let (lo, hi) = (AXES + i * AXIS, AXES + (i + 1) * AXIS);
-            self.axes[i].derivatives(&x[lo..hi], sigs[i], refs[i], meas[i], realised[i], f, &mut dx[lo..hi]);
+            self.axes[i].derivatives(
+                &x[lo..hi],
+                sigs[i],
+                refs[i],
+                meas[i],
+                realised[i],
+                f,
+                &mut dx[lo..hi],
+            );
         }
         *obs = Observed {
             omega,
@@ -584,7 +612,8 @@ impl Fused {
         let h = self.dt;
         let mut obs = Observed::default();
         let mut scratch = Observed::default();
-        let (mut k1, mut k2, mut k3, mut k4, mut tmp) = ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
+        let (mut k1, mut k2, mut k3, mut k4, mut tmp) =
+            ([0.0; N], [0.0; N], [0.0; N], [0.0; N], [0.0; N]);
         for k in 0..=self.stop_steps {
             let t = k as f64 * self.dt;
             if k % self.held_period == 0 {

@@ -7,10 +7,12 @@
 //! - metadata `run` (seed, dt, stop, solver, tool, diagram hash, command line) at the
 //!   start and `run_end` (status, reason, step, time) at the end, also after a failure;
 //! - the simulation thread copies floats into preallocated batches and hands them over a
-//!   bounded channel (backpressure, bounded memory); nothing allocates per step;
+//!   bounded queue ([`handoff`]: backpressure, bounded memory); nothing allocates per
+//!   step, blocked or not;
 //! - the same plan and seed give a byte-identical file (no wall-clock anywhere,
 //!   single-threaded zstd).
 
+pub mod handoff;
 pub mod layout;
 pub mod pose;
 pub mod read;
@@ -24,11 +26,10 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
-use crossbeam::channel::{bounded, Receiver, Sender};
-
 use crate::passes::plan::Plan;
 use crate::recorder::{RecordError, Recorder};
 use crate::sim::{Outcome, Status};
+use handoff::{bounded, Receiver, Sender};
 use layout::{channel_plans, ChannelPlan};
 pub use run_record::RunInfo;
 use writer::{run_writer, Batch, ToWriter, WriteStats};
@@ -73,7 +74,7 @@ impl McapRecorder {
     }
 
     fn send_current(r: &mut Running) -> Result<(), RecordError> {
-        let next = r.free.recv().map_err(|_| "the log writer thread stopped")?;
+        let next = r.free.recv().ok_or("the log writer thread stopped")?;
         let full = std::mem::replace(&mut r.current, next);
         r.tx.send(ToWriter::Batch(full))
             .map_err(|_| "the log writer thread stopped")?;

@@ -5,9 +5,9 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::sync::{Arc, Mutex};
 
-use crossbeam::channel::{Receiver, Sender};
 use mcap::records::MessageHeader;
 
+use super::handoff::{Receiver, Sender};
 use super::pose::encode_tf;
 use super::WriterLayout;
 

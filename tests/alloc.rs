@@ -1,0 +1,173 @@
+//! No heap allocation in the simulation step: the paper loop is compiled and started,
+//! then every allocation is counted over 20 480 steps, without a log, into memory, and
+//! into MCAP at the diagram's rate and at every step. The count must be exactly zero.
+//!
+//! A test binary of its own (`[[test]] alloc`): a `#[global_allocator]` applies to the
+//! whole binary. The allocator counts only on the thread that asked for it, through a
+//! thread-local flag: the MCAP writer thread (which allocates while it encodes and
+//! compresses) and the test harness's threads are not counted; the simulation thread,
+//! which runs every block and hands the logged values to the writer, is.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::path::Path;
+
+use ferrolink::graph::compile::parse_overrides;
+use ferrolink::graph::mcap_log::{McapRecorder, RunInfo};
+use ferrolink::graph::recorder::{MemoryRecorder, NullRecorder, Recorder};
+use ferrolink::graph::{compile_file, Plan, RunOptions, Simulator, Status};
+
+/// The system allocator, counting calls on threads whose flag is set.
+struct Counting;
+
+thread_local! {
+    // `const` initialisers: no lazy initialisation, so no allocation and no
+    // destructor registration from inside the allocator.
+    static ACTIVE: Cell<bool> = const { Cell::new(false) };
+    static ALLOCS: Cell<u64> = const { Cell::new(0) };
+    static FREES: Cell<u64> = const { Cell::new(0) };
+}
+
+fn count(which: &'static std::thread::LocalKey<Cell<u64>>) {
+    // `try_with`: the allocator also runs while thread-locals are being torn down.
+    if ACTIVE.try_with(Cell::get).unwrap_or(false) {
+        let _ = which.try_with(|c| c.set(c.get() + 1));
+    }
+}
+
+// SAFETY: every call is forwarded unchanged to `System`; the counters are thread-local
+// `Cell`s that never allocate.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        count(&ALLOCS);
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        count(&ALLOCS);
+        unsafe { System.alloc_zeroed(layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        count(&ALLOCS);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        count(&FREES);
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Steps before counting starts (the run loop's progress callback fires every 1024).
+const WARM_UP: u64 = 2 * 1024;
+/// Steps counted.
+const COUNTED: u64 = 20 * 1024;
+
+fn paper_plan(every_step: bool) -> Plan {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let stop = (WARM_UP + COUNTED + 1024) as f64 * 1e-3;
+    let set = parse_overrides(&[format!("sim.stop={stop}")]).unwrap();
+    let mut plan = compile_file(&root.join("diagrams/paper_lissajous.yaml"), &set)
+        .unwrap_or_else(|e| panic!("{e}"));
+    if every_step {
+        for b in &mut plan.blocks {
+            b.log_every = Some(1);
+            b.log_ports.iter_mut().for_each(|p| *p = true);
+        }
+        if let Some(p) = plan.pose.as_mut() {
+            p.every = 1;
+        }
+    }
+    plan
+}
+
+/// Runs `plan` into `rec` and returns the allocations and frees counted on this thread
+/// between steps `WARM_UP` and `WARM_UP + COUNTED`.
+fn count_in_steps(plan: &Plan, rec: &mut dyn Recorder) -> (u64, u64) {
+    let mut sim = Simulator::new(plan);
+    let (start, end) = (WARM_UP, WARM_UP + COUNTED);
+    let mut window = (false, false);
+    let mut progress = |k: u64, _stop: u64| {
+        // Called before step k, every 1024 steps: allocates nothing itself.
+        if k == start {
+            ALLOCS.with(|c| c.set(0));
+            FREES.with(|c| c.set(0));
+            ACTIVE.with(|a| a.set(true));
+            window.0 = true;
+        } else if k == end {
+            ACTIVE.with(|a| a.set(false));
+            window.1 = true;
+        }
+    };
+    let out = sim.run(
+        rec,
+        RunOptions {
+            progress: Some(&mut progress),
+            cancel: None,
+        },
+    );
+    ACTIVE.with(|a| a.set(false));
+    assert_eq!(out.status, Status::Completed, "{:?}", out.status);
+    assert_eq!(window, (true, true), "the counting window was not reached");
+    (ALLOCS.with(Cell::get), FREES.with(Cell::get))
+}
+
+fn assert_none(what: &str, (allocs, frees): (u64, u64)) {
+    eprintln!("{what}: {allocs} allocations, {frees} frees in {COUNTED} steps");
+    assert_eq!(
+        (allocs, frees),
+        (0, 0),
+        "{what}: the simulation thread allocated in the step"
+    );
+}
+
+#[test]
+fn the_counter_sees_allocations_on_this_thread() {
+    ALLOCS.with(|c| c.set(0));
+    ACTIVE.with(|a| a.set(true));
+    let v: Vec<u64> = std::hint::black_box(Vec::with_capacity(3));
+    ACTIVE.with(|a| a.set(false));
+    drop(v);
+    assert_eq!(ALLOCS.with(Cell::get), 1);
+}
+
+#[test]
+fn no_allocation_per_step_without_a_log() {
+    let plan = paper_plan(false);
+    assert_none("NullRecorder", count_in_steps(&plan, &mut NullRecorder));
+}
+
+#[test]
+fn no_allocation_per_step_recording_into_memory() {
+    let plan = paper_plan(false);
+    let mut rec = MemoryRecorder::new(1);
+    assert_none("MemoryRecorder every step", count_in_steps(&plan, &mut rec));
+}
+
+fn mcap(every_step: bool, name: &str) {
+    let plan = paper_plan(every_step);
+    let path = std::env::temp_dir().join(format!(
+        "ferrolink-alloc-{}-{name}.mcap",
+        std::process::id()
+    ));
+    let mut rec = McapRecorder::new(&path, RunInfo::default());
+    let counted = count_in_steps(&plan, &mut rec);
+    let stats = rec.stats().expect("the log was finished");
+    let _ = std::fs::remove_file(&path);
+    assert!(stats.messages > COUNTED / 10, "{} messages", stats.messages);
+    assert_none(name, counted);
+}
+
+#[test]
+fn no_allocation_per_step_logging_mcap_at_the_default_rate() {
+    mcap(false, "MCAP at the diagram's rate (100 Hz)");
+}
+
+#[test]
+fn no_allocation_per_step_logging_mcap_every_signal_every_step() {
+    mcap(true, "MCAP every signal every step");
+}
