@@ -334,6 +334,18 @@ impl<'a> Inputs<'a> {
     pub fn all(&self) -> &'a [f64] {
         self.data
     }
+
+    /// All input elements as an array of `N` (ports concatenated: `N` scalar ports, or
+    /// any widths adding up to `N`). One length check, after which reads by constant
+    /// index are plain loads: the form for a block's hot path.
+    ///
+    /// # Panics
+    /// If the inputs do not total `N` elements (a bug in the block).
+    #[inline]
+    #[track_caller]
+    pub fn array<const N: usize>(&self) -> &'a [f64; N] {
+        fixed(self.data)
+    }
 }
 
 /// Writable view of a block's output ports.
@@ -366,6 +378,53 @@ impl<'a> Outputs<'a> {
     pub fn all(&mut self) -> &mut [f64] {
         self.data
     }
+
+    /// All output elements as an array of `N` to write, ports concatenated (see
+    /// [`Inputs::array`]).
+    ///
+    /// # Panics
+    /// If the outputs do not total `N` elements (a bug in the block).
+    #[inline]
+    #[track_caller]
+    pub fn array<const N: usize>(&mut self) -> &mut [f64; N] {
+        fixed_mut(self.data)
+    }
+}
+
+/// `s` as an array of `N`: one length check instead of one per element (state and
+/// derivative slices in a block's hot path).
+///
+/// # Panics
+/// If `s` does not have `N` elements.
+#[inline]
+#[track_caller]
+pub fn fixed<const N: usize>(s: &[f64]) -> &[f64; N] {
+    match s.try_into() {
+        Ok(a) => a,
+        Err(_) => wrong_length(s.len(), N),
+    }
+}
+
+/// `s` as a mutable array of `N` (see [`fixed`]).
+///
+/// # Panics
+/// If `s` does not have `N` elements.
+#[inline]
+#[track_caller]
+pub fn fixed_mut<const N: usize>(s: &mut [f64]) -> &mut [f64; N] {
+    let len = s.len();
+    match s.try_into() {
+        Ok(a) => a,
+        Err(_) => wrong_length(len, N),
+    }
+}
+
+// Out of line and cold, so the inlined checks above stay one compare and a branch.
+#[cold]
+#[inline(never)]
+#[track_caller]
+fn wrong_length(got: usize, want: usize) -> ! {
+    panic!("expected {want} elements, got {got}")
 }
 
 /// A block: immutable while it evaluates; all state lives in simulator-owned buffers.
@@ -391,6 +450,23 @@ pub trait Block: Send + Sync {
     /// Computes the next discrete state `xd⁺ = h(t, x, u)` at a sample hit. `xd_next`
     /// arrives holding a copy of the current discrete state. Default: keep it.
     fn update(&self, _cx: &Context, _x: &State, _u: &Inputs, _xd_next: &mut [f64]) {}
+
+    /// Computes [`Block::outputs`] and [`Block::derivatives`] at the same instant in one
+    /// call. The simulator uses it when every input already has this instant's value
+    /// as the outputs are due (one call instead of two, one pass over the inputs). It
+    /// must give exactly, bit for bit, what the two methods give; override it only to
+    /// share arithmetic between them. Default: calls both.
+    fn outputs_and_derivatives(
+        &self,
+        cx: &Context,
+        x: &State,
+        u: &Inputs,
+        y: &mut Outputs,
+        dx: &mut [f64],
+    ) {
+        self.outputs(cx, x, u, y);
+        self.derivatives(cx, x, u, dx);
+    }
 }
 
 #[cfg(test)]
@@ -428,5 +504,19 @@ mod tests {
         y.port(1)[1] = 5.0;
         y.set(0, 4.0);
         assert_eq!(out, [4.0, 0.0, 5.0]);
+        assert_eq!(u.array::<3>(), &[1.0, 2.0, 3.0]);
+        let mut y = Outputs::new(&mut out, &offsets);
+        y.array::<3>()[2] = 6.0;
+        assert_eq!(out, [4.0, 0.0, 6.0]);
+        assert_eq!(fixed::<3>(&out), &[4.0, 0.0, 6.0]);
+        fixed_mut::<3>(&mut out)[0] = 7.0;
+        assert_eq!(out[0], 7.0);
+    }
+
+    #[test]
+    #[should_panic(expected = "expected 2 elements, got 3")]
+    fn an_array_of_the_wrong_length_panics() {
+        let data = [1.0, 2.0, 3.0];
+        let _ = Inputs::new(&data, &[0, 3]).array::<2>();
     }
 }

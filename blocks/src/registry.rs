@@ -93,6 +93,55 @@ mod tests {
     }
 
     #[test]
+    fn every_kinds_combined_call_equals_outputs_then_derivatives_bit_for_bit() {
+        use crate::contract::{Context, Inputs, Outputs, State};
+        use crate::rng;
+        let mut checked = 0;
+        for k in kinds().iter().filter(|k| k.name != "subsystem") {
+            let b = k.build_default().unwrap();
+            let spec = b.spec();
+            let key = rng::key(1, k.name);
+            // Arbitrary but reproducible values around ±1 for inputs and states.
+            let val = |stream: u64, i: usize| 2.0 * rng::uniform(key, i as u64, stream) - 1.0;
+            let u: Vec<f64> = (0..spec.input_width()).map(|i| val(0, i)).collect();
+            let xc: Vec<f64> = (0..spec.n_continuous()).map(|i| val(1, i)).collect();
+            let xd: Vec<f64> = (0..spec.n_discrete()).map(|i| val(2, i)).collect();
+            let cx = Context {
+                t: 0.37,
+                step: 370,
+                hit: 3,
+                key,
+            };
+            let x = State { xc: &xc, xd: &xd };
+            let inputs = Inputs::new(&u, spec.input_offsets());
+            let (mut y1, mut y2) = (
+                vec![0.0; spec.output_width()],
+                vec![0.0; spec.output_width()],
+            );
+            let (mut d1, mut d2) = (vec![0.0; xc.len()], vec![0.0; xc.len()]);
+            b.outputs(
+                &cx,
+                &x,
+                &inputs,
+                &mut Outputs::new(&mut y1, spec.output_offsets()),
+            );
+            b.derivatives(&cx, &x, &inputs, &mut d1);
+            b.outputs_and_derivatives(
+                &cx,
+                &x,
+                &inputs,
+                &mut Outputs::new(&mut y2, spec.output_offsets()),
+                &mut d2,
+            );
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&y1), bits(&y2), "{}: outputs", k.name);
+            assert_eq!(bits(&d1), bits(&d2), "{}: derivatives", k.name);
+            checked += usize::from(!xc.is_empty());
+        }
+        assert!(checked >= 10, "only {checked} kinds with continuous state");
+    }
+
+    #[test]
     fn every_kind_builds_with_its_defaults() {
         for k in kinds().iter().filter(|k| k.name != "subsystem") {
             let b = k

@@ -2,7 +2,7 @@
 //! with a boundary layer instead of sgn.
 
 use crate::check;
-use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, State};
+use crate::contract::{fixed, fixed_mut, Block, BlockSpec, Context, Inputs, Outputs, State};
 use crate::library::dynamics::continuous_only;
 use crate::library::paper::common::sat;
 use crate::params::{BuildContext, FromParams, ParamError};
@@ -114,7 +114,8 @@ impl FromParams for CommandedFilter {
 
 impl CommandedFilter {
     /// [ż1, ż2] at state `z` and reference `r`.
-    fn rhs(&self, z: &[f64], r: f64) -> [f64; 2] {
+    #[inline]
+    fn rhs(&self, z: &[f64; 2], r: f64) -> [f64; 2] {
         let e = z[0] - r;
         let s = sat(e * self.inv_delta);
         [-self.p1 * e.abs().sqrt() * s + z[1], -self.p2 * s]
@@ -131,15 +132,28 @@ impl Block for CommandedFilter {
     }
 
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
-        let [d1, d2] = self.rhs(x.xc, u.scalar(0));
-        y.set(0, x.xc[0]);
-        y.set(1, x.xc[1]);
-        y.set(2, d1);
-        y.set(3, d2);
+        let z = fixed::<2>(x.xc);
+        let [d1, d2] = self.rhs(z, u.array::<1>()[0]);
+        *y.array() = [z[0], z[1], d1, d2];
     }
 
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
-        dx.copy_from_slice(&self.rhs(x.xc, u.scalar(0)));
+        *fixed_mut(dx) = self.rhs(fixed(x.xc), u.array::<1>()[0]);
+    }
+
+    // The right-hand side is both the outputs z1_dot, z2_dot and the derivative.
+    fn outputs_and_derivatives(
+        &self,
+        _cx: &Context,
+        x: &State,
+        u: &Inputs,
+        y: &mut Outputs,
+        dx: &mut [f64],
+    ) {
+        let z = fixed::<2>(x.xc);
+        let d = self.rhs(z, u.array::<1>()[0]);
+        *y.array() = [z[0], z[1], d[0], d[1]];
+        *fixed_mut(dx) = d;
     }
 }
 

@@ -1,7 +1,7 @@
 //! The `disturbance_observer` block: the nonlinear disturbance observer of eqs. 8/56.
 
 use crate::check;
-use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, State};
+use crate::contract::{fixed, fixed_mut, Block, BlockSpec, Context, Inputs, Outputs, State};
 use crate::library::dynamics::continuous_only;
 use crate::library::paper::common::C_ROLL;
 use crate::params::{BuildContext, FromParams, ParamError};
@@ -109,12 +109,14 @@ impl Block for DisturbanceObserver {
 
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
         // f and U have no feedthrough: do not read them here.
-        y.set(0, x.xc[0] + self.mu * u.scalar(0));
+        let x2 = u.array::<3>()[0];
+        y.array::<1>()[0] = fixed::<1>(x.xc)[0] + self.mu * x2;
     }
 
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
-        let (x2, f, uu) = (u.scalar(0), u.scalar(1), u.scalar(2));
-        dx[0] = -self.mu * (f + self.c * uu + self.mu * x2 + x.xc[0]);
+        let [x2, f, uu] = *u.array();
+        let [z] = *fixed(x.xc);
+        *fixed_mut(dx) = [-self.mu * (f + self.c * uu + self.mu * x2 + z)];
     }
 }
 

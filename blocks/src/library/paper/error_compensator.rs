@@ -2,7 +2,7 @@
 //! commanded filter's differentiation error.
 
 use crate::check;
-use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, State};
+use crate::contract::{fixed, fixed_mut, Block, BlockSpec, Context, Inputs, Outputs, State};
 use crate::library::dynamics::continuous_only;
 use crate::params::{BuildContext, FromParams, ParamError};
 use crate::registry::KindInfo;
@@ -95,12 +95,13 @@ impl FromParams for ErrorCompensator {
 }
 
 impl ErrorCompensator {
-    fn xi2_dot(&self, xi: &[f64]) -> f64 {
-        -xi[0] - self.r2 * xi[1]
-    }
-
-    fn xi1_dot(&self, xi: &[f64], u: &Inputs) -> f64 {
-        -self.r1 * xi[0] + xi[1] + (u.scalar(0) - u.scalar(1))
+    /// [ξ̇1, ξ̇2] at state `xi` and inputs [z1, r].
+    #[inline]
+    fn rates(&self, xi: &[f64; 2], u: &[f64; 2]) -> [f64; 2] {
+        [
+            -self.r1 * xi[0] + xi[1] + (u[0] - u[1]),
+            -xi[0] - self.r2 * xi[1],
+        ]
     }
 }
 
@@ -114,15 +115,28 @@ impl Block for ErrorCompensator {
     }
 
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
-        y.set(0, x.xc[0]);
-        y.set(1, x.xc[1]);
-        y.set(2, self.xi1_dot(x.xc, u));
-        y.set(3, self.xi2_dot(x.xc));
+        let xi = fixed::<2>(x.xc);
+        let [d1, d2] = self.rates(xi, u.array());
+        *y.array() = [xi[0], xi[1], d1, d2];
     }
 
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
-        dx[0] = self.xi1_dot(x.xc, u);
-        dx[1] = self.xi2_dot(x.xc);
+        *fixed_mut(dx) = self.rates(fixed(x.xc), u.array());
+    }
+
+    // The rates are both the outputs xi1_dot, xi2_dot and the derivative.
+    fn outputs_and_derivatives(
+        &self,
+        _cx: &Context,
+        x: &State,
+        u: &Inputs,
+        y: &mut Outputs,
+        dx: &mut [f64],
+    ) {
+        let xi = fixed::<2>(x.xc);
+        let d = self.rates(xi, u.array());
+        *y.array() = [xi[0], xi[1], d[0], d[1]];
+        *fixed_mut(dx) = d;
     }
 }
 

@@ -2,7 +2,7 @@
 //! corrected by ERRATA E7.
 
 use crate::check;
-use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, State};
+use crate::contract::{fixed, fixed_mut, Block, BlockSpec, Context, Inputs, Outputs, State};
 use crate::library::dynamics::continuous_only;
 use crate::library::paper::common::C_ROLL;
 use crate::params::{BuildContext, FromParams, ParamError};
@@ -126,15 +126,14 @@ impl Block for HighGainObserver {
     }
 
     fn outputs(&self, _cx: &Context, x: &State, _u: &Inputs, y: &mut Outputs) {
-        y.set(0, x.xc[0]);
-        y.set(1, x.xc[1]);
+        *y.array::<2>() = *fixed(x.xc);
     }
 
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
-        let (y, f_hat, uu) = (u.scalar(0), u.scalar(1), u.scalar(2));
-        let innov = y - x.xc[0];
-        dx[0] = x.xc[1] + self.g1 * innov;
-        dx[1] = f_hat + self.c * uu + self.g2 * innov;
+        let [y, f_hat, uu] = *u.array();
+        let [x1, x2] = *fixed(x.xc);
+        let innov = y - x1;
+        *fixed_mut(dx) = [x2 + self.g1 * innov, f_hat + self.c * uu + self.g2 * innov];
     }
 }
 

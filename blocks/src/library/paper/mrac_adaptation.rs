@@ -2,7 +2,7 @@
 //! Lyapunov-consistent signs of ERRATA E4.
 
 use crate::check;
-use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, State};
+use crate::contract::{fixed, fixed_mut, Block, BlockSpec, Context, Inputs, Outputs, State};
 use crate::library::dynamics::continuous_only;
 use crate::params::{BuildContext, FromParams, ParamError};
 use crate::registry::KindInfo;
@@ -162,20 +162,19 @@ impl Block for MracAdaptation {
     }
 
     fn outputs(&self, _cx: &Context, x: &State, _u: &Inputs, y: &mut Outputs) {
-        for i in 0..4 {
-            y.set(i, x.xc[i]);
-        }
+        *y.array::<4>() = *fixed(x.xc);
     }
 
     fn derivatives(&self, _cx: &Context, _x: &State, u: &Inputs, dx: &mut [f64]) {
-        let (x1, x2) = (u.scalar(0), u.scalar(1));
-        let (e1, e2) = (x1 - u.scalar(2), x2 - u.scalar(3));
-        let (r, u_bar) = (u.scalar(4), u.scalar(5));
+        let [x1, x2, xm1, xm2, r, u_bar] = *u.array();
+        let (e1, e2) = (x1 - xm1, x2 - xm2);
         let s = self.p12 * e1 + self.p22 * e2;
-        dx[0] = -self.g11 * x1 * s;
-        dx[1] = -self.g22 * x2 * s;
-        dx[2] = -self.alpha_k3 * r * s;
-        dx[3] = self.beta_k3 * u_bar * s;
+        *fixed_mut(dx) = [
+            -self.g11 * x1 * s,
+            -self.g22 * x2 * s,
+            -self.alpha_k3 * r * s,
+            self.beta_k3 * u_bar * s,
+        ];
     }
 }
 

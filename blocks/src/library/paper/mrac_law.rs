@@ -115,18 +115,10 @@ impl Block for MracLaw {
     }
 
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
-        let (x1, x2, r, u_bar, f) = (
-            u.scalar(0),
-            u.scalar(1),
-            u.scalar(2),
-            u.scalar(3),
-            u.scalar(4),
-        );
-        let (k1h, k2h, krh, kvh) = (u.scalar(5), u.scalar(6), u.scalar(7), u.scalar(8));
+        let [x1, x2, r, u_bar, f, k1h, k2h, krh, kvh] = *u.array();
         let v = k1h * x1 + k2h * x2 + krh * r - kvh * u_bar;
         let uu = (self.k3 * v - self.k1 * x1 - self.k2 * x2 - f) * self.inv_c;
-        y.set(0, uu);
-        y.set(1, v);
+        *y.array() = [uu, v];
     }
 }
 

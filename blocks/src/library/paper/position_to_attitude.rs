@@ -128,8 +128,10 @@ impl Block for PositionToAttitude {
     }
 
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
-        let (ux, uy, uz) = (u.scalar(0), u.scalar(1), u.scalar(2));
-        let psi = if self.psi_input { u.scalar(3) } else { 0.0 };
+        // Three or four scalar ports (`psi_input`).
+        let all = u.all();
+        let (ux, uy, uz) = (all[0], all[1], all[2]);
+        let psi = if self.psi_input { all[3] } else { 0.0 };
         let (sp, cp) = psi.sin_cos();
         let lift = uz + self.g;
         let mut limited = lift < self.w_min;
@@ -139,10 +141,12 @@ impl Block for PositionToAttitude {
         let phi_raw = (theta.cos() * (ux * sp - uy * cp) / w).atan();
         let phi = phi_raw.clamp(-self.tilt_max, self.tilt_max);
         limited |= theta != theta_raw || phi != phi_raw;
-        y.set(0, self.mass * w / (phi.cos() * theta.cos()));
-        y.set(1, phi);
-        y.set(2, theta);
-        y.set(3, if limited { 1.0 } else { 0.0 });
+        *y.array() = [
+            self.mass * w / (phi.cos() * theta.cos()),
+            phi,
+            theta,
+            if limited { 1.0 } else { 0.0 },
+        ];
     }
 }
 

@@ -89,15 +89,17 @@ impl Block for RealisedAcceleration {
     }
 
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
-        let a = u.scalar(0) / self.mass;
-        let att = u.port(1);
-        let (sf, cf) = att[0].sin_cos();
-        let (st, ct) = att[1].sin_cos();
-        let (ss, cs) = att[2].sin_cos();
-        let acc = y.port(0);
-        acc[0] = (cf * st * cs + sf * ss) * a;
-        acc[1] = (cf * st * ss - sf * cs) * a;
-        acc[2] = cf * ct * a - self.g;
+        // thrust, then att = [φ, θ, ψ]
+        let [thrust, phi, theta, psi] = *u.array();
+        let a = thrust / self.mass;
+        let (sf, cf) = phi.sin_cos();
+        let (st, ct) = theta.sin_cos();
+        let (ss, cs) = psi.sin_cos();
+        *y.array() = [
+            (cf * st * cs + sf * ss) * a,
+            (cf * st * ss - sf * cs) * a,
+            cf * ct * a - self.g,
+        ];
     }
 }
 

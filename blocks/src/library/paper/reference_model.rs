@@ -1,7 +1,7 @@
 //! The `reference_model` block: the MRAC second-order reference model (eqs. 17-18).
 
 use crate::check;
-use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, State};
+use crate::contract::{fixed, fixed_mut, Block, BlockSpec, Context, Inputs, Outputs, State};
 use crate::library::dynamics::continuous_only;
 use crate::params::{BuildContext, FromParams, ParamError};
 use crate::registry::KindInfo;
@@ -105,14 +105,13 @@ impl Block for ReferenceModel {
     }
 
     fn outputs(&self, _cx: &Context, x: &State, _u: &Inputs, y: &mut Outputs) {
-        y.set(0, x.xc[0]);
-        y.set(1, x.xc[1]);
+        *y.array::<2>() = *fixed(x.xc);
     }
 
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
-        let r = u.scalar(0);
-        dx[0] = x.xc[1];
-        dx[1] = self.a21 * x.xc[0] + self.a22 * x.xc[1] + self.bm * r;
+        let r = u.array::<1>()[0];
+        let [xm1, xm2] = *fixed(x.xc);
+        *fixed_mut(dx) = [xm2, self.a21 * xm1 + self.a22 * xm2 + self.bm * r];
     }
 }
 

@@ -2,7 +2,7 @@
 //! corrected by ERRATA E6, E14 and E15.
 
 use crate::check;
-use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, State};
+use crate::contract::{fixed, fixed_mut, Block, BlockSpec, Context, Inputs, Outputs, State};
 use crate::library::dynamics::continuous_only;
 use crate::library::paper::common::sat;
 use crate::params::{BuildContext, FromParams, ParamError};
@@ -183,9 +183,31 @@ const XI2D: usize = 9;
 const DHAT: usize = 10;
 
 impl SlidingMode {
-    fn surface(&self, u: &Inputs) -> f64 {
-        self.c1 * (u.scalar(X1) - u.scalar(Z1) - u.scalar(XI1))
-            + (u.scalar(X2) - u.scalar(Z2) - u.scalar(XI2))
+    /// S of eq. 36 from the inputs.
+    #[inline]
+    fn surface(&self, u: &[f64; 11]) -> f64 {
+        self.c1 * (u[X1] - u[Z1] - u[XI1]) + (u[X2] - u[Z2] - u[XI2])
+    }
+
+    /// ū of eq. 38 from the inputs, S and the gains.
+    #[inline]
+    fn u_bar(&self, u: &[f64; 11], s: f64, l_hat: f64, ks_hat: f64) -> f64 {
+        let (x1, x2) = (u[X1], u[X2]);
+        let c_ax = self.c1 * x2 - self.k1 * x1 - self.k2 * x2;
+        let c_zdot = self.c1 * u[Z1D] + u[Z2D];
+        let c_edot = self.c1 * u[XI1D] + u[XI2D];
+        let bracket = c_ax + u[DHAT] - c_zdot - c_edot + l_hat * sat(s * self.inv_phi) + ks_hat * s;
+        -bracket / self.k3
+    }
+
+    /// [L̂', K̂s'] of eq. 40 with the dead-zone.
+    #[inline]
+    fn gain_rates(&self, s: f64) -> [f64; 2] {
+        if s.abs() > self.delta_s {
+            [self.gamma * s.abs(), self.eta * s * s]
+        } else {
+            [0.0, 0.0]
+        }
     }
 }
 
@@ -199,29 +221,30 @@ impl Block for SlidingMode {
     }
 
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
-        let (l_hat, ks_hat) = (x.xc[0], x.xc[1]);
+        let u = u.array();
+        let [l_hat, ks_hat] = *fixed(x.xc);
         let s = self.surface(u);
-        let (x1, x2) = (u.scalar(X1), u.scalar(X2));
-        let c_ax = self.c1 * x2 - self.k1 * x1 - self.k2 * x2;
-        let c_zdot = self.c1 * u.scalar(Z1D) + u.scalar(Z2D);
-        let c_edot = self.c1 * u.scalar(XI1D) + u.scalar(XI2D);
-        let bracket =
-            c_ax + u.scalar(DHAT) - c_zdot - c_edot + l_hat * sat(s * self.inv_phi) + ks_hat * s;
-        y.set(0, -bracket / self.k3);
-        y.set(1, s);
-        y.set(2, l_hat);
-        y.set(3, ks_hat);
+        *y.array() = [self.u_bar(u, s, l_hat, ks_hat), s, l_hat, ks_hat];
     }
 
     fn derivatives(&self, _cx: &Context, _x: &State, u: &Inputs, dx: &mut [f64]) {
+        *fixed_mut(dx) = self.gain_rates(self.surface(u.array()));
+    }
+
+    // S feeds both the outputs and the gain laws.
+    fn outputs_and_derivatives(
+        &self,
+        _cx: &Context,
+        x: &State,
+        u: &Inputs,
+        y: &mut Outputs,
+        dx: &mut [f64],
+    ) {
+        let u = u.array();
+        let [l_hat, ks_hat] = *fixed(x.xc);
         let s = self.surface(u);
-        if s.abs() > self.delta_s {
-            dx[0] = self.gamma * s.abs();
-            dx[1] = self.eta * s * s;
-        } else {
-            dx[0] = 0.0;
-            dx[1] = 0.0;
-        }
+        *y.array() = [self.u_bar(u, s, l_hat, ks_hat), s, l_hat, ks_hat];
+        *fixed_mut(dx) = self.gain_rates(s);
     }
 }
 

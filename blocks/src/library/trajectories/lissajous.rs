@@ -101,9 +101,10 @@ impl Block for Lissajous {
             vel[i] = a * w * c;
             acc[i] = -a * w * w * s;
         }
-        y.port(0).copy_from_slice(&pos);
-        y.port(1).copy_from_slice(&vel);
-        y.port(2).copy_from_slice(&acc);
+        let y = y.array::<9>();
+        y[0..3].copy_from_slice(&pos);
+        y[3..6].copy_from_slice(&vel);
+        y[6..9].copy_from_slice(&acc);
     }
 }
 

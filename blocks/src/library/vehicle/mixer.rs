@@ -101,7 +101,8 @@ impl FromParams for Mixer {
 
 impl Mixer {
     /// The unclamped squared rotor speeds that realise `u` by eq. (4).
-    fn squares(&self, u: &[f64]) -> [f64; 4] {
+    #[inline]
+    fn squares(&self, u: &[f64; 4]) -> [f64; 4] {
         let s = u[0] * self.inv_b;
         let yaw = u[3] * self.inv_d;
         let roll = u[1] * self.inv_2bl;
@@ -118,17 +119,18 @@ impl Block for Mixer {
     }
 
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
-        let w2 = self.squares(u.port(0));
+        let w2 = self.squares(u.array());
         let mut saturated = false;
-        let omega = y.port(0);
-        for (o, &w2) in omega.iter_mut().zip(&w2) {
+        // omega (4), then saturated (1)
+        let y = y.array::<5>();
+        for (o, &w2) in y[..4].iter_mut().zip(&w2) {
             // NaN in, NaN out: `clamp` keeps NaN, and NaN is not counted as saturated.
             if w2 < self.w2_min || w2 > self.w2_max {
                 saturated = true;
             }
             *o = w2.clamp(self.w2_min, self.w2_max).sqrt();
         }
-        y.set(1, if saturated { 1.0 } else { 0.0 });
+        y[4] = if saturated { 1.0 } else { 0.0 };
     }
 }
 

@@ -45,6 +45,7 @@ pub(crate) const D_LABELS: [&str; 6] = ["phi", "theta", "psi", "x", "y", "z"];
 /// U_θ = b l (w3² − w1²)
 /// U_ψ = d (w2² + w4² − w1² − w3²)
 /// ```
+#[inline]
 pub(crate) fn eq4_from_squares(b: f64, d: f64, l: f64, w2: &[f64; 4]) -> [f64; 4] {
     [
         b * (w2[0] + w2[1] + w2[2] + w2[3]),
@@ -55,6 +56,7 @@ pub(crate) fn eq4_from_squares(b: f64, d: f64, l: f64, w2: &[f64; 4]) -> [f64; 4
 }
 
 /// Eq. (4) from rotor speeds: squares them (`ω·ω`, so the sign of ω does not matter).
+#[inline]
 pub(crate) fn eq4(b: f64, d: f64, l: f64, omega: &[f64]) -> [f64; 4] {
     let w2 = [
         omega[0] * omega[0],
@@ -66,6 +68,7 @@ pub(crate) fn eq4(b: f64, d: f64, l: f64, omega: &[f64]) -> [f64; 4] {
 }
 
 /// Eq. (5)-(6), after eq. (6): the net rotor speed `Ω_r = ω1 − ω2 + ω3 − ω4`.
+#[inline]
 pub(crate) fn omega_r(omega: &[f64]) -> f64 {
     omega[0] - omega[1] + omega[2] - omega[3]
 }

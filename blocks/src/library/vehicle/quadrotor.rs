@@ -2,7 +2,7 @@
 //! speeds through eq. (4).
 
 use crate::check;
-use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, State};
+use crate::contract::{fixed, fixed_mut, Block, BlockSpec, Context, Inputs, Outputs, State};
 use crate::library::dynamics::continuous_only;
 use crate::library::vehicle::{array, eq4, omega_r, D_LABELS, OMEGA_LABELS, U_LABELS, X_LABELS};
 use crate::params::{BuildContext, FromParams, ParamError};
@@ -156,20 +156,23 @@ impl Block for Quadrotor {
     }
 
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
-        let s = x.xc;
-        y.port(0).copy_from_slice(&[s[6], s[8], s[10]]);
-        y.port(1).copy_from_slice(&[s[0], s[2], s[4]]);
-        y.port(2).copy_from_slice(&[s[7], s[9], s[11]]);
-        y.port(3).copy_from_slice(&[s[1], s[3], s[5]]);
-        y.port(4).copy_from_slice(s);
-        y.port(5)
-            .copy_from_slice(&eq4(self.b, self.d, self.l, u.port(0)));
+        let s = fixed::<12>(x.xc);
+        // Ports: omega (4), d (6); outputs pos, att, vel, rates (3 each), x (12), u (4).
+        let omega = &u.array::<10>()[..4];
+        let y = y.array::<28>();
+        y[0..3].copy_from_slice(&[s[6], s[8], s[10]]);
+        y[3..6].copy_from_slice(&[s[0], s[2], s[4]]);
+        y[6..9].copy_from_slice(&[s[7], s[9], s[11]]);
+        y[9..12].copy_from_slice(&[s[1], s[3], s[5]]);
+        y[12..24].copy_from_slice(s);
+        y[24..28].copy_from_slice(&eq4(self.b, self.d, self.l, omega));
     }
 
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
-        let s = x.xc;
-        let omega = u.port(0);
-        let dist = u.port(1);
+        let s = fixed::<12>(x.xc);
+        let u = u.array::<10>();
+        let (omega, dist) = (&u[..4], &u[4..]);
+        let dx = fixed_mut::<12>(dx);
         let [up, uphi, utheta, upsi] = eq4(self.b, self.d, self.l, omega);
         let wr = omega_r(omega);
         let (phi, dphi, theta, dtheta, psi, dpsi) = (s[0], s[1], s[2], s[3], s[4], s[5]);
