@@ -5,7 +5,8 @@
 //! checked bit-identical by `tests/fused_matches.rs`).
 //!
 //! `cargo bench --bench paper_loop` prints a Markdown table of medians. `REPEAT=N`
-//! (default 5) sets the runs per mode, `STOP=S` shortens the flight.
+//! (default 5) sets the runs per mode, `STOP=S` shortens the flight, `ONLY=name` (one of
+//! `none`, `default`, `every`, `fused`) runs one mode alone, for a profiler.
 
 #[path = "../tests/fused_paper.rs"]
 #[allow(dead_code)]
@@ -49,8 +50,23 @@ fn plan(stop: f64, log: Log) -> Plan {
     plan
 }
 
-/// One framework run; wall seconds and the log's messages and bytes.
-fn framework(plan: &Plan, log: Log) -> (f64, u64, u64) {
+/// CPU seconds this thread has run (Linux: `/proc/thread-self/schedstat`, in ns), so a
+/// loaded machine does not inflate the number the way it inflates wall time.
+fn thread_cpu() -> f64 {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()
+        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
+        .map_or(f64::NAN, |ns| ns * 1e-9)
+}
+
+/// Wall and CPU seconds of this thread.
+struct Times {
+    wall: f64,
+    cpu: f64,
+}
+
+/// One framework run; its times, and the log's messages and bytes.
+fn framework(plan: &Plan, log: Log) -> (Times, u64, u64) {
     let path =
         std::env::temp_dir().join(format!("ferrolink-bench-paper-{}.mcap", std::process::id()));
     let mut mcap = McapRecorder::new(&path, RunInfo::default());
@@ -60,25 +76,31 @@ fn framework(plan: &Plan, log: Log) -> (f64, u64, u64) {
     } else {
         &mut mcap
     };
-    let t0 = Instant::now();
+    let (t0, c0) = (Instant::now(), thread_cpu());
     let out = Simulator::new(plan).run(rec, RunOptions::default());
-    let wall = t0.elapsed().as_secs_f64();
+    let times = Times {
+        wall: t0.elapsed().as_secs_f64(),
+        cpu: thread_cpu() - c0,
+    };
     assert_eq!(out.status, Status::Completed, "{:?}", out.status);
     let st = mcap.stats().unwrap_or_default();
     let _ = std::fs::remove_file(&path);
-    (wall, st.messages, st.bytes)
+    (times, st.messages, st.bytes)
 }
 
 /// One fused run; wall seconds. The final state goes through `black_box` so nothing is
 /// optimised away, and the constants come through it so nothing is folded in.
-fn fused(stop: f64) -> f64 {
+fn fused(stop: f64) -> Times {
     let mut f = black_box(fused_paper::Fused::new(stop, 0));
-    let t0 = Instant::now();
+    let (t0, c0) = (Instant::now(), thread_cpu());
     let mut last = 0.0;
     f.run(|_, x, _| last = x[10]);
-    let wall = t0.elapsed().as_secs_f64();
+    let times = Times {
+        wall: t0.elapsed().as_secs_f64(),
+        cpu: thread_cpu() - c0,
+    };
     black_box((last, &f.x));
-    wall
+    times
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -92,6 +114,9 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 fn main() {
+    if let Ok(only) = std::env::var("ONLY") {
+        return run_only(&only);
+    }
     let stop: f64 = std::env::var("STOP")
         .ok()
         .and_then(|s| s.parse().ok())
@@ -120,40 +145,74 @@ fn main() {
         .map(|(_, m)| m.map(|l| plan(stop, l)))
         .collect();
     let mut walls: Vec<Vec<f64>> = vec![Vec::new(); modes.len()];
+    let mut cpus: Vec<Vec<f64>> = vec![Vec::new(); modes.len()];
     let mut logs = vec![(0u64, 0u64); modes.len()];
     for _ in 0..repeat {
         for (i, (_, mode)) in modes.iter().enumerate() {
-            let wall = match (mode, &plans[i]) {
+            let times = match (mode, &plans[i]) {
                 (Some(l), Some(p)) => {
-                    let (w, n, b) = framework(p, *l);
+                    let (t, n, b) = framework(p, *l);
                     logs[i] = (n, b);
-                    w
+                    t
                 }
                 _ => fused(stop),
             };
-            walls[i].push(wall);
+            walls[i].push(times.wall);
+            cpus[i].push(times.cpu);
         }
     }
-    let med: Vec<f64> = walls.into_iter().map(median).collect();
-    let (unlogged, fused_wall) = (med[0], med[3]);
-    println!("| mode | wall s | steps/s | real-time factor | / fused | / no log | log |");
-    println!("|---|---:|---:|---:|---:|---:|---|");
+    let wall: Vec<f64> = walls.into_iter().map(median).collect();
+    let cpu: Vec<f64> = cpus.into_iter().map(median).collect();
+    println!(
+        "| mode | wall s | CPU s | steps/s | real-time factor | / fused (wall, CPU) | / no log (wall, CPU) | log |"
+    );
+    println!("|---|---:|---:|---:|---:|---:|---:|---|");
     for (i, (name, mode)) in modes.iter().enumerate() {
-        let w = med[i];
         let log = match logs[i] {
             (0, _) => "-".to_string(),
             (n, b) => format!("{n} messages, {:.1} MB", b as f64 / 1e6),
         };
         let vs_unlogged = if mode.is_some() {
-            format!("{:.2}", w / unlogged)
+            format!("{:.2}, {:.2}", wall[i] / wall[0], cpu[i] / cpu[0])
         } else {
             "-".into()
         };
         println!(
-            "| {name} | {w:.3} | {:.0} | {:.0} | {:.2} | {vs_unlogged} | {log} |",
-            steps / w,
-            stop / w,
-            w / fused_wall,
+            "| {name} | {:.3} | {:.3} | {:.0} | {:.0} | {:.2}, {:.2} | {vs_unlogged} | {log} |",
+            wall[i],
+            cpu[i],
+            steps / wall[i],
+            stop / wall[i],
+            wall[i] / wall[3],
+            cpu[i] / cpu[3],
         );
     }
+    println!(
+        "\nCPU s: CPU time of the simulation thread (the MCAP writer runs on a thread of its \
+         own); steps/s and real-time factor from wall time."
+    );
+}
+
+/// One mode alone, for `perf record`.
+fn run_only(only: &str) {
+    let stop: f64 = std::env::var("STOP")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(180.0);
+    let log = match only {
+        "none" => Log::None,
+        "default" => Log::Default,
+        "every" => Log::Everything,
+        "fused" => {
+            let t = fused(stop);
+            println!("hand-fused: {:.3} s wall, {:.3} s CPU", t.wall, t.cpu);
+            return;
+        }
+        _ => panic!("ONLY must be none, default, every or fused, got {only}"),
+    };
+    let (t, n, _) = framework(&plan(stop, log), log);
+    println!(
+        "framework ({only}): {:.3} s wall, {:.3} s CPU, {n} messages",
+        t.wall, t.cpu
+    );
 }

@@ -15,9 +15,20 @@
 //! This is Simulink's ordering: a unit delay's output at `t_k` is its input at
 //! `t_{k−1}`, and what is recorded at `t_k` is exactly what every block saw at `t_k`.
 //! All buffers are allocated in [`Simulator::new`]; a step allocates nothing.
+//!
+//! What keeps a step cheap is decided once, in `exec.rs`: the schedule becomes flat
+//! arrays of calls with every range resolved; each input element is copied from the
+//! signal buffer once per pass, at the first call where its source is final; a block
+//! whose inputs are all final by its last call computes its derivative in that same
+//! call ([`ferrolink_blocks::Block::outputs_and_derivatives`]); solver stages skip
+//! the discrete blocks, the copies of their held outputs, and every block whose outputs
+//! reach no derivative; the first RK4 stage reuses the major step's evaluation. None
+//! of this changes a bit of the result (a test runs the naive schedule beside it).
 
+mod exec;
 pub mod solver;
 
+use std::ops::Not;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -27,6 +38,7 @@ use crate::passes::plan::Plan;
 use crate::passes::rates::Rate;
 use crate::recorder::Recorder;
 use crate::spec::SolverKind;
+use exec::{Eval, Exec, Fetch};
 use solver::{Adaptive, Workspace};
 
 /// Why a run stopped early.
@@ -134,8 +146,9 @@ struct Buffers {
     inputs: Vec<f64>,
     xd: Vec<f64>,
     xd_next: Vec<f64>,
-    /// Hit index of each discrete block's last hit.
-    hits: Vec<u64>,
+    /// The derivative at the major step's (t, x) for the blocks that computed it during
+    /// the major step's outputs (the solver's first stage copies it).
+    dx_major: Vec<f64>,
     /// Block being evaluated, for panic reports.
     current: usize,
 }
@@ -143,49 +156,46 @@ struct Buffers {
 /// A plan being simulated: all buffers, allocated once.
 pub struct Simulator<'p> {
     plan: &'p Plan,
+    exec: Exec<'p>,
     buf: Buffers,
     xc: Vec<f64>,
     ws: Workspace,
     ad: Adaptive,
     step: u64,
-    continuous: Vec<usize>,
-    stateful: Vec<usize>,
-    discrete: Vec<usize>,
     log_periods: Vec<u64>,
 }
 
 impl<'p> Simulator<'p> {
     /// Allocates every buffer and writes the initial states.
     pub fn new(plan: &'p Plan) -> Self {
+        Self::with_exec(plan, Exec::new(plan))
+    }
+
+    /// A simulator on the unanalysed schedule (see [`Exec::naive`]).
+    #[cfg(test)]
+    fn naive(plan: &'p Plan) -> Self {
+        Self::with_exec(plan, Exec::naive(plan))
+    }
+
+    fn with_exec(plan: &'p Plan, exec: Exec<'p>) -> Self {
         let mut xc = vec![0.0; plan.n_xc];
         let mut xd = vec![0.0; plan.n_xd];
         for b in &plan.blocks {
             b.block
                 .initial_state(&mut xc[b.xc.clone()], &mut xd[b.xd.clone()]);
         }
-        let continuous = plan
-            .schedule
-            .iter()
-            .copied()
-            .filter(|&b| plan.blocks[b].rate == Rate::Continuous)
-            .collect();
-        let stateful = (0..plan.blocks.len())
-            .filter(|&b| !plan.blocks[b].xc.is_empty())
-            .collect();
-        let discrete = (0..plan.blocks.len())
-            .filter(|&b| plan.blocks[b].rate != Rate::Continuous)
-            .collect();
         let mut log_periods: Vec<u64> = plan.blocks.iter().filter_map(|b| b.log_every).collect();
         log_periods.sort_unstable();
         log_periods.dedup();
         Simulator {
             plan,
+            exec,
             buf: Buffers {
                 signals: vec![0.0; plan.n_signals],
                 inputs: vec![0.0; plan.n_inputs],
                 xd_next: xd.clone(),
                 xd,
-                hits: vec![0; plan.blocks.len()],
+                dx_major: vec![0.0; plan.n_xc],
                 current: usize::MAX,
             },
             ws: Workspace::new(plan.n_xc),
@@ -198,9 +208,6 @@ impl<'p> Simulator<'p> {
             },
             xc,
             step: 0,
-            continuous,
-            stateful,
-            discrete,
             log_periods,
         }
     }
@@ -297,21 +304,38 @@ impl<'p> Simulator<'p> {
         let plan = self.plan;
         let k = self.step;
         let t = k as f64 * plan.sim.dt;
-        for &b in &plan.schedule {
-            let pb = &plan.blocks[b];
-            let hit = match pb.rate {
-                Rate::Continuous => Some(0),
-                r => r.hit(k).or(if k == 0 { Some(0) } else { None }),
+        {
+            let Simulator { exec, buf, xc, .. } = self;
+            let Buffers {
+                signals,
+                inputs,
+                xd,
+                dx_major,
+                current,
+                ..
+            } = buf;
+            let mut p = Parts {
+                signals,
+                inputs,
+                xd,
+                current,
             };
-            if let Some(hit) = hit {
-                self.buf.hits[b] = hit;
-                let cx = Context {
-                    t,
-                    step: k,
-                    hit,
-                    key: pb.key,
+            let mut cx = Context {
+                t,
+                step: k,
+                hit: 0,
+                key: 0,
+            };
+            for ev in &exec.major {
+                let hit = match ev.rate {
+                    Rate::Continuous => 0,
+                    r => match r.hit(k).or(if k == 0 { Some(0) } else { None }) {
+                        Some(h) => h,
+                        None => continue,
+                    },
                 };
-                eval_outputs(plan, b, &cx, &self.xc, &mut self.buf);
+                (cx.hit, cx.key) = (hit, ev.key);
+                evaluate(&exec.fetches, ev, &cx, xc, &mut p, dx_major);
             }
         }
         self.check_outputs(t)?;
@@ -335,40 +359,38 @@ impl<'p> Simulator<'p> {
     }
 
     fn discrete_updates(&mut self, k: u64, t: f64) {
-        let plan = self.plan;
+        let Simulator { exec, buf, xc, .. } = self;
         let mut any = false;
-        for &b in &self.discrete {
-            let pb = &plan.blocks[b];
-            if pb.xd.is_empty() {
-                continue;
-            }
-            let Some(hit) = pb.rate.hit(k) else { continue };
+        for up in &exec.updates {
+            let Some(hit) = up.rate.hit(k) else { continue };
             any = true;
-            gather(plan, b, &mut self.buf);
-            let buf = &mut self.buf;
-            buf.current = b;
-            let spec = pb.block.spec();
-            buf.xd_next[pb.xd.clone()].copy_from_slice(&buf.xd[pb.xd.clone()]);
+            fetch(
+                &exec.fetches[up.fetch.range()],
+                &buf.signals,
+                &mut buf.inputs,
+            );
+            buf.current = up.slot;
+            let xd = up.xd.range();
+            buf.xd_next[xd.clone()].copy_from_slice(&buf.xd[xd.clone()]);
             let x = State {
-                xc: &self.xc[pb.xc.clone()],
-                xd: &buf.xd[pb.xd.clone()],
+                xc: &xc[up.xc.range()],
+                xd: &buf.xd[xd.clone()],
             };
-            let u = Inputs::new(&buf.inputs[pb.inputs.clone()], spec.input_offsets());
+            let u = Inputs::new(&buf.inputs[up.inputs.range()], up.in_offsets);
             let cx = Context {
                 t,
                 step: k,
                 hit,
-                key: pb.key,
+                key: up.key,
             };
-            pb.block
-                .update(&cx, &x, &u, &mut buf.xd_next[pb.xd.clone()]);
+            up.block.update(&cx, &x, &u, &mut buf.xd_next[xd]);
         }
         if any {
             // Commit together: every update above read the same snapshot of xd.
-            for &b in &self.discrete {
-                let pb = &plan.blocks[b];
-                if pb.rate.hit(k).is_some() {
-                    self.buf.xd[pb.xd.clone()].copy_from_slice(&self.buf.xd_next[pb.xd.clone()]);
+            for up in &exec.updates {
+                if up.rate.hit(k).is_some() {
+                    let xd = up.xd.range();
+                    buf.xd[xd.clone()].copy_from_slice(&buf.xd_next[xd]);
                 }
             }
         }
@@ -379,8 +401,8 @@ impl<'p> Simulator<'p> {
     fn next_event(&self, k: u64) -> u64 {
         let plan = self.plan;
         let mut next = plan.stop_steps;
-        for &b in &self.discrete {
-            if let Rate::Discrete { period, offset } = plan.blocks[b].rate {
+        for rate in &self.exec.discrete {
+            if let Rate::Discrete { period, offset } = *rate {
                 let n = if k < offset {
                     offset
                 } else {
@@ -400,48 +422,53 @@ impl<'p> Simulator<'p> {
         let dt = plan.sim.dt;
         let (t0, t1) = (k as f64 * dt, next as f64 * dt);
         let Simulator {
+            exec,
             buf,
             xc,
             ws,
             ad,
-            continuous,
-            stateful,
             ..
         } = self;
         let mut first = true;
         let mut f = |t: f64, x: &[f64], dx: &mut [f64]| {
-            // The first evaluation is at (t_k, x_k), where step 1 already computed every
-            // continuous output.
-            if !(first && t == t0) {
-                for &b in continuous.iter() {
-                    let pb = &plan.blocks[b];
-                    let cx = Context {
-                        t,
-                        step: k,
-                        hit: 0,
-                        key: pb.key,
-                    };
-                    eval_outputs(plan, b, &cx, x, buf);
+            if first && t == t0 {
+                // The first evaluation is at (t_k, x_k), where the major step already
+                // computed every output, and the derivatives it could.
+                dx.copy_from_slice(&buf.dx_major);
+            } else {
+                let mut p = buf_parts(buf);
+                let mut cx = Context {
+                    t,
+                    step: k,
+                    hit: 0,
+                    key: 0,
+                };
+                for ev in &exec.stage {
+                    cx.key = ev.key;
+                    evaluate(&exec.fetches, ev, &cx, x, &mut p, dx);
                 }
             }
             first = false;
-            for &b in stateful.iter() {
-                let pb = &plan.blocks[b];
-                gather(plan, b, buf);
-                buf.current = b;
-                let spec = pb.block.spec();
+            for late in &exec.late {
+                fetch(
+                    &exec.fetches[late.fetch.range()],
+                    &buf.signals,
+                    &mut buf.inputs,
+                );
+                buf.current = late.slot;
                 let st = State {
-                    xc: &x[pb.xc.clone()],
-                    xd: &buf.xd[pb.xd.clone()],
+                    xc: &x[late.xc.range()],
+                    xd: &buf.xd[late.xd.range()],
                 };
-                let u = Inputs::new(&buf.inputs[pb.inputs.clone()], spec.input_offsets());
+                let u = Inputs::new(&buf.inputs[late.inputs.range()], late.in_offsets);
                 let cx = Context {
                     t,
                     step: k,
                     hit: 0,
-                    key: pb.key,
+                    key: late.key,
                 };
-                pb.block.derivatives(&cx, &st, &u, &mut dx[pb.xc.clone()]);
+                late.block
+                    .derivatives(&cx, &st, &u, &mut dx[late.xc.range()]);
             }
         };
         match plan.sim.solver {
@@ -450,7 +477,11 @@ impl<'p> Simulator<'p> {
             SolverKind::Dp45 => solver::dp45(&mut f, t0, t1, xc, ws, ad)
                 .map_err(|e| SimError::StepSizeUnderflow { t: e.t, h: e.h })?,
         }
-        if let Some(i) = xc.iter().position(|v| !v.is_finite()) {
+        if let Some(i) = all_finite(xc)
+            .not()
+            .then(|| xc.iter().position(|v| !v.is_finite()))
+            .flatten()
+        {
             let b = plan
                 .blocks
                 .iter()
@@ -466,7 +497,7 @@ impl<'p> Simulator<'p> {
     }
 
     fn check_outputs(&self, t: f64) -> Result<(), SimError> {
-        if self.buf.signals.iter().all(|v| v.is_finite()) {
+        if all_finite(&self.buf.signals) {
             return Ok(());
         }
         // Blame the first block in evaluation order: its inputs were finite.
@@ -490,24 +521,94 @@ impl<'p> Simulator<'p> {
     }
 }
 
+/// Whether every value is finite. Without an early exit, so it vectorises: this runs
+/// over every signal and state at every step, and almost always finds nothing.
 #[inline]
-fn gather(plan: &Plan, b: usize, buf: &mut Buffers) {
-    for g in &plan.gathers[plan.blocks[b].gathers.clone()] {
-        buf.inputs[g.dst..g.dst + g.len].copy_from_slice(&buf.signals[g.src..g.src + g.len]);
+fn all_finite(v: &[f64]) -> bool {
+    !v.iter().fold(false, |bad, x| bad | !x.is_finite())
+}
+
+/// The buffers one evaluation touches, borrowed apart.
+struct Parts<'a> {
+    signals: &'a mut [f64],
+    inputs: &'a mut [f64],
+    xd: &'a [f64],
+    current: &'a mut usize,
+}
+
+#[inline(always)]
+fn buf_parts(buf: &mut Buffers) -> Parts<'_> {
+    Parts {
+        signals: &mut buf.signals,
+        inputs: &mut buf.inputs,
+        xd: &buf.xd,
+        current: &mut buf.current,
     }
 }
 
-#[inline]
-fn eval_outputs(plan: &Plan, b: usize, cx: &Context, xc: &[f64], buf: &mut Buffers) {
-    let pb = &plan.blocks[b];
-    gather(plan, b, buf);
-    buf.current = b;
-    let spec = pb.block.spec();
+/// Copies input elements from the signal buffer.
+#[inline(always)]
+fn fetch(list: &[Fetch], signals: &[f64], inputs: &mut [f64]) {
+    for f in list {
+        inputs[f.dst as usize] = signals[f.src as usize];
+    }
+}
+
+/// One evaluation: its fetches, then the block's outputs (and derivative into `dx`).
+#[inline(always)]
+fn evaluate(fetches: &[Fetch], ev: &Eval, cx: &Context, xc: &[f64], p: &mut Parts, dx: &mut [f64]) {
+    fetch(&fetches[ev.fetch.range()], p.signals, p.inputs);
+    *p.current = ev.slot;
     let x = State {
-        xc: &xc[pb.xc.clone()],
-        xd: &buf.xd[pb.xd.clone()],
+        xc: &xc[ev.xc.range()],
+        xd: &p.xd[ev.xd.range()],
     };
-    let u = Inputs::new(&buf.inputs[pb.inputs.clone()], spec.input_offsets());
-    let mut y = Outputs::new(&mut buf.signals[pb.outputs.clone()], spec.output_offsets());
-    pb.block.outputs(cx, &x, &u, &mut y);
+    let u = Inputs::new(&p.inputs[ev.inputs.range()], ev.in_offsets);
+    let mut y = Outputs::new(&mut p.signals[ev.outputs.range()], ev.out_offsets);
+    if ev.derivatives {
+        ev.block
+            .outputs_and_derivatives(cx, &x, &u, &mut y, &mut dx[ev.xc.range()]);
+    } else {
+        ev.block.outputs(cx, &x, &u, &mut y);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compile::parse_overrides;
+    use crate::recorder::MemoryRecorder;
+
+    fn record(sim: &mut Simulator) -> (Outcome, Vec<u64>) {
+        let mut rec = MemoryRecorder::new(1);
+        let out = sim.run(&mut rec, RunOptions::default());
+        (out, rec.data.iter().map(|v| v.to_bits()).collect())
+    }
+
+    /// The analysed schedule (fetch once per pass, combined calls, held inputs, blocks
+    /// skipped in stages) changes no bit of any signal at any step, with every solver.
+    #[test]
+    fn the_analysed_schedule_equals_the_naive_one_bit_for_bit() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        for file in [
+            "diagrams/paper_lissajous.yaml",
+            "diagrams/baseline_helix.yaml",
+            "diagrams/demo_servo.yaml",
+            "tests/fixtures/logged.yaml",
+        ] {
+            for solver in ["rk4", "euler", "dp45"] {
+                let set =
+                    parse_overrides(&["sim.stop=2".to_string(), format!("sim.solver={solver}")])
+                        .unwrap();
+                let plan =
+                    crate::compile_file(&root.join(file), &set).unwrap_or_else(|e| panic!("{e}"));
+                let (o1, a) = record(&mut Simulator::new(&plan));
+                let (o2, b) = record(&mut Simulator::naive(&plan));
+                assert_eq!(o1.status, Status::Completed, "{file} {solver}");
+                assert_eq!(o1, o2, "{file} {solver}");
+                assert!(a.len() > 1000);
+                assert!(a == b, "{file} {solver}: the signals differ");
+            }
+        }
+    }
 }

@@ -1,0 +1,435 @@
+//! The execution plan of a run: the plan's schedule resolved, once, into flat lists the
+//! step walks without a look-up, and the analysis that lets each input element be
+//! copied once per evaluation pass instead of before every call.
+//!
+//! The order pass schedules output *ports*: a port is computed once every port that
+//! feeds it through (declared feedthrough) has its final value. Replaying the schedule
+//! here tells, for every schedule position, which output ports are final before it.
+//! An input element is then copied ("fetched") at the first position of its block where
+//! its driving port is already final; from there on it holds the value of this pass.
+//! The contract makes this exact: an output must not depend on an input without
+//! feedthrough, so a block may be evaluated while such inputs still hold the previous
+//! pass's value.
+//!
+//! A block with continuous state whose inputs are all fetched by its last position has
+//! every input of this instant there, so it computes its derivative in the same call as
+//! its outputs ([`Block::outputs_and_derivatives`]). The others (an observer fed by the
+//! plant, say) compute it after the pass, with their remaining inputs fetched then.
+
+use std::ops::Range;
+
+use ferrolink_blocks::Block;
+
+use crate::passes::plan::Plan;
+use crate::passes::rates::Rate;
+
+/// One element copied from the signal buffer into the input buffer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Fetch {
+    /// Index in the signal buffer.
+    pub src: u32,
+    /// Index in the input buffer.
+    pub dst: u32,
+}
+
+/// A range of a buffer, compact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Span {
+    start: u32,
+    end: u32,
+}
+
+impl Span {
+    fn of(r: &Range<usize>) -> Span {
+        Span {
+            start: to_u32(r.start),
+            end: to_u32(r.end),
+        }
+    }
+
+    /// As a range of indices.
+    #[inline(always)]
+    pub fn range(self) -> Range<usize> {
+        self.start as usize..self.end as usize
+    }
+
+    fn is_empty(self) -> bool {
+        self.start == self.end
+    }
+}
+
+fn to_u32(i: usize) -> u32 {
+    u32::try_from(i).expect("buffers of the plan have fewer than 2^32 elements")
+}
+
+/// One call into a block with everything it needs: the block, its buffer ranges and
+/// its fetches. The step walks arrays of these in order.
+pub(crate) struct Eval<'p> {
+    pub block: &'p dyn Block,
+    pub in_offsets: &'p [usize],
+    pub out_offsets: &'p [usize],
+    pub inputs: Span,
+    pub outputs: Span,
+    pub xc: Span,
+    pub xd: Span,
+    pub key: u64,
+    pub rate: Rate,
+    /// Index of the block in the plan, for reports.
+    pub slot: usize,
+    /// Fetches to do first, in [`Exec::fetches`].
+    pub fetch: Span,
+    /// Also compute the block's derivative in this call.
+    pub derivatives: bool,
+}
+
+/// The resolved schedule.
+pub(crate) struct Exec<'p> {
+    /// Every block's output evaluations in schedule order, for major steps (discrete
+    /// blocks are skipped between their hits).
+    pub major: Vec<Eval<'p>>,
+    /// The continuous blocks' evaluations, for solver stages: discrete outputs are held
+    /// there, so inputs they drive keep the value fetched at the major step.
+    pub stage: Vec<Eval<'p>>,
+    /// Derivatives not computed during the pass, with the fetches they still need.
+    pub late: Vec<Eval<'p>>,
+    /// Discrete blocks with discrete state, with every input fetched, for updates.
+    pub updates: Vec<Eval<'p>>,
+    /// Rates of the discrete blocks (for the next event of the adaptive solver).
+    pub discrete: Vec<Rate>,
+    pub fetches: Vec<Fetch>,
+}
+
+impl<'p> Exec<'p> {
+    /// Resolves `plan`.
+    pub fn new(plan: &'p Plan) -> Self {
+        Self::build(plan, true)
+    }
+
+    /// Resolves `plan` without the analysis: every input fetched before every call,
+    /// every continuous block evaluated in every stage, derivatives after the pass (the
+    /// reference the tests compare the analysed schedule with).
+    #[cfg(test)]
+    pub fn naive(plan: &'p Plan) -> Self {
+        Self::build(plan, false)
+    }
+
+    fn build(plan: &'p Plan, analyse: bool) -> Self {
+        // Every input element with its source, per block (undriven elements keep 0).
+        let wired: Vec<Vec<Fetch>> = plan
+            .blocks
+            .iter()
+            .map(|pb| {
+                plan.gathers[pb.gathers.clone()]
+                    .iter()
+                    .flat_map(|g| {
+                        (0..g.len).map(move |i| Fetch {
+                            src: to_u32(g.src + i),
+                            dst: to_u32(g.dst + i),
+                        })
+                    })
+                    .collect()
+            })
+            .collect();
+        let first_fetch = first_fetch_positions(plan, &wired).filter(|_| analyse);
+        let mut fetches: Vec<Fetch> = Vec::new();
+        let mut push = |list: &mut dyn Iterator<Item = Fetch>| {
+            let start = to_u32(fetches.len());
+            fetches.extend(list);
+            Span {
+                start,
+                end: to_u32(fetches.len()),
+            }
+        };
+        let eval = |b: usize, fetch: Span| {
+            let pb = &plan.blocks[b];
+            let spec = pb.block.spec();
+            Eval {
+                block: pb.block.as_ref(),
+                in_offsets: spec.input_offsets(),
+                out_offsets: spec.output_offsets(),
+                inputs: Span::of(&pb.inputs),
+                outputs: Span::of(&pb.outputs),
+                xc: Span::of(&pb.xc),
+                xd: Span::of(&pb.xd),
+                key: pb.key,
+                rate: pb.rate,
+                slot: b,
+                fetch,
+                derivatives: false,
+            }
+        };
+        let continuous = |b: usize| plan.blocks[b].rate == Rate::Continuous;
+        let owner = signal_owners(plan);
+        let needed = match first_fetch {
+            Some(_) => needed_in_stages(plan, &wired, &owner),
+            None => vec![true; plan.blocks.len()],
+        };
+        let mut major = Vec::with_capacity(plan.schedule.len());
+        let mut stage = Vec::new();
+        let mut stage_index = vec![None; plan.schedule.len()];
+        for (pos, &b) in plan.schedule.iter().enumerate() {
+            let due: Vec<Fetch> = match &first_fetch {
+                Some(at) => wired[b]
+                    .iter()
+                    .zip(&at[b])
+                    .filter(|(_, &p)| p == Some(pos))
+                    .map(|(f, _)| *f)
+                    .collect(),
+                // Conservative: every input before every call.
+                None => wired[b].clone(),
+            };
+            major.push(eval(b, push(&mut due.iter().copied())));
+            if continuous(b) && needed[b] {
+                let held = |f: &Fetch| first_fetch.is_some() && !continuous(owner[f.src as usize]);
+                stage_index[pos] = Some(stage.len());
+                stage.push(eval(b, push(&mut due.iter().copied().filter(|f| !held(f)))));
+            }
+        }
+        let mut late = Vec::new();
+        let mut updates = Vec::new();
+        let mut discrete = Vec::new();
+        for b in 0..plan.blocks.len() {
+            let pb = &plan.blocks[b];
+            if !continuous(b) {
+                discrete.push(pb.rate);
+                if !pb.xd.is_empty() {
+                    updates.push(eval(b, push(&mut wired[b].iter().copied())));
+                }
+            }
+            if pb.xc.is_empty() {
+                continue;
+            }
+            // Inputs not fetched during the pass: all of them for a discrete block (its
+            // evaluations are skipped in solver stages), else those never final in time.
+            let rest: Vec<Fetch> = match (&first_fetch, continuous(b)) {
+                (Some(at), true) => wired[b]
+                    .iter()
+                    .zip(&at[b])
+                    .filter(|(_, p)| p.is_none())
+                    .map(|(f, _)| *f)
+                    .collect(),
+                _ => wired[b].clone(),
+            };
+            let combined =
+                first_fetch.is_some() && continuous(b) && pb.xd.is_empty() && rest.is_empty();
+            let last = plan.schedule.iter().rposition(|&s| s == b);
+            match last {
+                Some(pos) if combined => {
+                    major[pos].derivatives = true;
+                    let i = stage_index[pos].expect("a block with state is evaluated in stages");
+                    stage[i].derivatives = true;
+                }
+                _ => late.push(eval(b, push(&mut rest.iter().copied()))),
+            }
+        }
+        let exec = Exec {
+            major,
+            stage,
+            late,
+            updates,
+            discrete,
+            fetches,
+        };
+        exec.check(plan);
+        exec
+    }
+
+    /// Every range within its buffer: the step then never indexes out of bounds.
+    fn check(&self, plan: &Plan) {
+        let within = |s: Span, n: usize| s.start <= s.end && s.end as usize <= n;
+        for e in self.major.iter().chain(&self.late).chain(&self.updates) {
+            assert!(within(e.inputs, plan.n_inputs) && within(e.outputs, plan.n_signals));
+            assert!(within(e.xc, plan.n_xc) && within(e.xd, plan.n_xd));
+            assert!(within(e.fetch, self.fetches.len()));
+        }
+        assert!(self
+            .fetches
+            .iter()
+            .all(|f| { (f.src as usize) < plan.n_signals && (f.dst as usize) < plan.n_inputs }));
+        assert!(self
+            .stage
+            .iter()
+            .all(|e| within(e.fetch, self.fetches.len())));
+        debug_assert!(self.late.iter().all(|e| !e.xc.is_empty()));
+    }
+}
+
+/// The block whose outputs hold each signal.
+fn signal_owners(plan: &Plan) -> Vec<usize> {
+    let mut owner = vec![usize::MAX; plan.n_signals];
+    for (b, pb) in plan.blocks.iter().enumerate() {
+        owner[pb.outputs.clone()].fill(b);
+    }
+    owner
+}
+
+/// Whether solver stages must evaluate each block: those whose outputs reach a
+/// derivative, through inputs with feedthrough. Between major steps nothing else
+/// reads the others (a block that only feeds a log, say), so their outputs are
+/// computed at major steps only, where every block is evaluated before recording.
+fn needed_in_stages(plan: &Plan, wired: &[Vec<Fetch>], owner: &[usize]) -> Vec<bool> {
+    let mut needed = vec![false; plan.blocks.len()];
+    let mut work = Vec::new();
+    for (b, pb) in plan.blocks.iter().enumerate() {
+        if !pb.xc.is_empty() {
+            needed[b] = true;
+            // A derivative may read every input.
+            work.extend(wired[b].iter().map(|f| owner[f.src as usize]));
+        }
+    }
+    while let Some(d) = work.pop() {
+        if !needed[d] {
+            needed[d] = true;
+            // Its outputs depend on its feedthrough inputs only.
+            let spec = plan.blocks[d].block.spec();
+            let offs = spec.input_offsets();
+            for f in &wired[d] {
+                let local = f.dst as usize - plan.blocks[d].inputs.start;
+                let port = offs.iter().rposition(|&o| o <= local).unwrap_or(0);
+                if spec.input_has_feedthrough(port) {
+                    work.push(owner[f.src as usize]);
+                }
+            }
+        }
+    }
+    needed
+}
+
+/// For every block and input element, the schedule position at which it is fetched:
+/// the block's first position where the element's driving port is final (`None`: not
+/// final by the block's last position, fetch it after the pass). `None` overall when
+/// replaying the schedule leaves a port never final (not a schedule the order pass
+/// makes): then every input is fetched before every call, as if nothing were known.
+fn first_fetch_positions(plan: &Plan, wired: &[Vec<Fetch>]) -> Option<Vec<Vec<Option<usize>>>> {
+    // Global port ids and the port of every signal element.
+    let mut port_base = Vec::with_capacity(plan.blocks.len());
+    let mut port_of_signal = vec![usize::MAX; plan.n_signals];
+    let mut n_ports = 0;
+    for pb in &plan.blocks {
+        port_base.push(n_ports);
+        let offs = pb.block.spec().output_offsets();
+        for p in 0..offs.len() - 1 {
+            for e in offs[p]..offs[p + 1] {
+                port_of_signal[pb.outputs.start + e] = n_ports + p;
+            }
+        }
+        n_ports += offs.len() - 1;
+    }
+    // The input port of every element, per block.
+    let input_port = |b: usize, dst: usize| {
+        let offs = plan.blocks[b].block.spec().input_offsets();
+        let local = dst - plan.blocks[b].inputs.start;
+        offs.iter().rposition(|&o| o <= local).unwrap_or(0)
+    };
+    let mut final_at: Vec<Option<usize>> = vec![None; n_ports];
+    let mut at: Vec<Vec<Option<usize>>> = wired.iter().map(|w| vec![None; w.len()]).collect();
+    for (pos, &b) in plan.schedule.iter().enumerate() {
+        let is_final = |f: &Fetch, final_at: &[Option<usize>]| {
+            final_at[port_of_signal[f.src as usize]].is_some_and(|p| p < pos)
+        };
+        for (i, f) in wired[b].iter().enumerate() {
+            if at[b][i].is_none() && is_final(f, &final_at) {
+                at[b][i] = Some(pos);
+            }
+        }
+        let spec = plan.blocks[b].block.spec();
+        let n_in = spec.inputs().len();
+        let newly: Vec<usize> = (0..spec.outputs().len())
+            .filter(|&o| final_at[port_base[b] + o].is_none())
+            .filter(|&o| {
+                wired[b].iter().all(|f| {
+                    let i = input_port(b, f.dst as usize);
+                    debug_assert!(i < n_in);
+                    !spec.has_feedthrough(i, o) || is_final(f, &final_at)
+                })
+            })
+            .collect();
+        for o in newly {
+            final_at[port_base[b] + o] = Some(pos);
+        }
+    }
+    final_at.iter().all(Option::is_some).then_some(at)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::recorder::MemoryRecorder;
+    use crate::sim::{RunOptions, Simulator, Status};
+
+    /// `lag` is fed through `sum` by a sine and a held noise; `int` integrates `g`, which
+    /// comes after it in the schedule; `mon` only feeds the log.
+    const DIAGRAM: &str = "version: 1
+sim: { dt: 0.01, stop: 2 }
+blocks:
+  - { id: src, kind: sine }
+  - { id: noise, kind: gaussian_disturbance, params: { period: 0.1 } }
+  - { id: sum, kind: sum, params: { signs: '++' } }
+  - { id: lag, kind: first_order_lag, params: { tau: 0.2 } }
+  - { id: int, kind: integrator }
+  - { id: g, kind: gain, params: { k: 3 } }
+  - { id: mon, kind: gain, params: { k: 2 } }
+connections:
+  - src.y -> sum.u1
+  - noise.d -> sum.u2
+  - sum.y -> lag.u
+  - lag.y -> g.u, mon.u
+  - g.y -> int.u
+";
+
+    fn plan() -> Plan {
+        crate::compile_str(DIAGRAM, "exec.yaml", std::path::Path::new("."), &[])
+            .unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn the_schedule_resolves_into_combined_late_and_skipped_evaluations() {
+        let p = plan();
+        let exec = Exec::new(&p);
+        let id = |name: &str| p.block_index(name).unwrap();
+        let in_stage = |name: &str| exec.stage.iter().any(|e| e.slot == id(name));
+        // Discrete blocks are held in stages; `mon` reaches no derivative.
+        assert!(!in_stage("noise") && !in_stage("mon"));
+        for name in ["src", "sum", "lag", "int", "g"] {
+            assert!(in_stage(name), "{name} is evaluated in stages");
+        }
+        // `lag` has every input at its position: one call for outputs and derivative.
+        let lag = exec.stage.iter().find(|e| e.slot == id("lag")).unwrap();
+        assert!(lag.derivatives);
+        // `int` comes before `g`: its derivative waits for the pass, fetching g.y then.
+        let late: Vec<usize> = exec.late.iter().map(|e| e.slot).collect();
+        assert_eq!(late, [id("int")]);
+        let int_late = &exec.fetches[exec.late[0].fetch.range()];
+        assert_eq!(int_late.len(), 1);
+        assert_eq!(int_late[0].src as usize, p.blocks[id("g")].outputs.start);
+        // `sum` fetches the held noise at major steps only.
+        let noise_out = p.blocks[id("noise")].outputs.start as u32;
+        let fetches = |list: &[Eval]| -> Vec<u32> {
+            let e = list.iter().find(|e| e.slot == id("sum")).unwrap();
+            exec.fetches[e.fetch.range()]
+                .iter()
+                .map(|f| f.src)
+                .collect()
+        };
+        assert!(fetches(&exec.major).contains(&noise_out));
+        assert!(!fetches(&exec.stage).contains(&noise_out));
+    }
+
+    #[test]
+    fn skipped_and_late_blocks_still_hold_the_right_values_at_every_step() {
+        let p = plan();
+        let mut rec = MemoryRecorder::new(1);
+        let out = Simulator::new(&p).run(&mut rec, RunOptions::default());
+        assert_eq!(out.status, Status::Completed);
+        let s = |n: &str| rec.named(&p, n).unwrap();
+        let (lag, mon, g, int) = (s("lag.y"), s("mon.y"), s("g.y"), s("int.y"));
+        assert_eq!(lag.len(), 201);
+        for i in 0..lag.len() {
+            assert_eq!(mon[i].1, 2.0 * lag[i].1, "mon at step {i}");
+            assert_eq!(g[i].1, 3.0 * lag[i].1, "g at step {i}");
+        }
+        // ∫ 3·lag: the integral grows while lag > 0, and lag did move.
+        assert!(lag.iter().any(|&(_, v)| v.abs() > 0.1));
+        assert!(int.last().unwrap().1 != 0.0);
+    }
+}
