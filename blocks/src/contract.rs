@@ -84,6 +84,7 @@ pub struct BlockSpec {
     continuous_states: usize,
     discrete_states: usize,
     sample_time: SampleTime,
+    time_invariant: bool,
 }
 
 impl Default for BlockSpec {
@@ -104,6 +105,7 @@ impl BlockSpec {
             continuous_states: 0,
             discrete_states: 0,
             sample_time: SampleTime::Continuous,
+            time_invariant: false,
         }
     }
 
@@ -180,6 +182,16 @@ impl BlockSpec {
         self
     }
 
+    /// Declares that the outputs depend on the inputs and the state only, never on the
+    /// time, step, hit or random key of the [`Context`]. Between major steps the
+    /// simulator then holds the outputs of such a block when it has no state and its
+    /// feedthrough inputs are held too (a constant; a gain of a sampled signal) instead
+    /// of recomputing the same numbers at every solver stage.
+    pub fn time_invariant(mut self) -> Self {
+        self.time_invariant = true;
+        self
+    }
+
     /// Sets the sample time.
     pub fn sample_time(mut self, st: SampleTime) -> Self {
         self.sample_time = st;
@@ -249,6 +261,11 @@ impl BlockSpec {
     /// The declared sample time.
     pub fn sample(&self) -> SampleTime {
         self.sample_time
+    }
+
+    /// Whether the outputs ignore the time (see [`BlockSpec::time_invariant`]).
+    pub fn is_time_invariant(&self) -> bool {
+        self.time_invariant
     }
 }
 
@@ -490,6 +507,8 @@ mod tests {
         assert_eq!(spec.output_offsets(), &[0, 2, 3]);
         assert_eq!(spec.outputs()[0].labels, vec!["0", "1"]);
         assert_eq!(spec.outputs()[1].labels, vec!["z"]);
+        assert!(!spec.is_time_invariant());
+        assert!(BlockSpec::new().time_invariant().is_time_invariant());
     }
 
     #[test]

@@ -160,9 +160,15 @@ impl<'p> Exec<'p> {
         };
         let continuous = |b: usize| plan.blocks[b].rate == Rate::Continuous;
         let owner = signal_owners(plan);
-        let needed = match first_fetch {
-            Some(_) => needed_in_stages(plan, &wired, &owner),
-            None => vec![true; plan.blocks.len()],
+        let (needed, held) = match first_fetch {
+            Some(_) => (
+                needed_in_stages(plan, &wired, &owner),
+                held_in_stages(plan, &wired, &owner),
+            ),
+            None => (
+                vec![true; plan.blocks.len()],
+                vec![false; plan.blocks.len()],
+            ),
         };
         let mut major = Vec::with_capacity(plan.schedule.len());
         let mut stage = Vec::new();
@@ -179,10 +185,10 @@ impl<'p> Exec<'p> {
                 None => wired[b].clone(),
             };
             major.push(eval(b, push(&mut due.iter().copied())));
-            if continuous(b) && needed[b] {
-                let held = |f: &Fetch| first_fetch.is_some() && !continuous(owner[f.src as usize]);
+            if continuous(b) && needed[b] && !held[b] {
+                let fresh = |f: &Fetch| !held[owner[f.src as usize]];
                 stage_index[pos] = Some(stage.len());
-                stage.push(eval(b, push(&mut due.iter().copied().filter(|f| !held(f)))));
+                stage.push(eval(b, push(&mut due.iter().copied().filter(fresh))));
             }
         }
         let mut late = Vec::new();
@@ -261,6 +267,35 @@ fn signal_owners(plan: &Plan) -> Vec<usize> {
         owner[pb.outputs.clone()].fill(b);
     }
     owner
+}
+
+/// Whether each block's outputs are held between major steps: discrete blocks, and
+/// stateless time-invariant blocks whose feedthrough inputs are all held (a constant has
+/// none). Solver stages do not evaluate them, and the inputs they drive keep the value
+/// fetched at the major step.
+fn held_in_stages(plan: &Plan, wired: &[Vec<Fetch>], owner: &[usize]) -> Vec<bool> {
+    let mut held: Vec<bool> = plan
+        .blocks
+        .iter()
+        .map(|b| b.rate != Rate::Continuous)
+        .collect();
+    // Feedthrough drivers come first in the schedule, so one pass in schedule order
+    // settles it; where a driver is settled only at a later appearance, the block is
+    // left evaluated, which is merely conservative.
+    for &b in &plan.schedule {
+        let pb = &plan.blocks[b];
+        let spec = pb.block.spec();
+        if held[b] || !pb.xc.is_empty() || !pb.xd.is_empty() || !spec.is_time_invariant() {
+            continue;
+        }
+        let offs = spec.input_offsets();
+        held[b] = wired[b].iter().all(|f| {
+            let local = f.dst as usize - pb.inputs.start;
+            let port = offs.iter().rposition(|&o| o <= local).unwrap_or(0);
+            !spec.input_has_feedthrough(port) || held[owner[f.src as usize]]
+        });
+    }
+    held
 }
 
 /// Whether solver stages must evaluate each block: those whose outputs reach a
@@ -357,21 +392,26 @@ mod tests {
     use crate::recorder::MemoryRecorder;
     use crate::sim::{RunOptions, Simulator, Status};
 
-    /// `lag` is fed through `sum` by a sine and a held noise; `int` integrates `g`, which
-    /// comes after it in the schedule; `mon` only feeds the log.
+    /// `lag` is fed through `sum` by a sine, a gain of a held noise and a constant;
+    /// `int` integrates `g`, which comes after it in the schedule; `mon` only feeds the
+    /// log.
     const DIAGRAM: &str = "version: 1
 sim: { dt: 0.01, stop: 2 }
 blocks:
   - { id: src, kind: sine }
   - { id: noise, kind: gaussian_disturbance, params: { period: 0.1 } }
-  - { id: sum, kind: sum, params: { signs: '++' } }
+  - { id: gn, kind: gain, params: { k: 0.5 } }
+  - { id: one, kind: constant }
+  - { id: sum, kind: sum, params: { signs: '+++' } }
   - { id: lag, kind: first_order_lag, params: { tau: 0.2 } }
   - { id: int, kind: integrator }
   - { id: g, kind: gain, params: { k: 3 } }
   - { id: mon, kind: gain, params: { k: 2 } }
 connections:
   - src.y -> sum.u1
-  - noise.d -> sum.u2
+  - noise.d -> gn.u
+  - gn.y -> sum.u2
+  - one.y -> sum.u3
   - sum.y -> lag.u
   - lag.y -> g.u, mon.u
   - g.y -> int.u
@@ -388,8 +428,11 @@ connections:
         let exec = Exec::new(&p);
         let id = |name: &str| p.block_index(name).unwrap();
         let in_stage = |name: &str| exec.stage.iter().any(|e| e.slot == id(name));
-        // Discrete blocks are held in stages; `mon` reaches no derivative.
-        assert!(!in_stage("noise") && !in_stage("mon"));
+        // Discrete blocks, constants and time-invariant blocks of them are held in
+        // stages; `mon` reaches no derivative.
+        for name in ["noise", "gn", "one", "mon"] {
+            assert!(!in_stage(name), "{name} is not evaluated in stages");
+        }
         for name in ["src", "sum", "lag", "int", "g"] {
             assert!(in_stage(name), "{name} is evaluated in stages");
         }
@@ -402,8 +445,8 @@ connections:
         let int_late = &exec.fetches[exec.late[0].fetch.range()];
         assert_eq!(int_late.len(), 1);
         assert_eq!(int_late[0].src as usize, p.blocks[id("g")].outputs.start);
-        // `sum` fetches the held noise at major steps only.
-        let noise_out = p.blocks[id("noise")].outputs.start as u32;
+        // `sum` fetches the held values at major steps only.
+        let out = |name: &str| p.blocks[id(name)].outputs.start as u32;
         let fetches = |list: &[Eval]| -> Vec<u32> {
             let e = list.iter().find(|e| e.slot == id("sum")).unwrap();
             exec.fetches[e.fetch.range()]
@@ -411,8 +454,8 @@ connections:
                 .map(|f| f.src)
                 .collect()
         };
-        assert!(fetches(&exec.major).contains(&noise_out));
-        assert!(!fetches(&exec.stage).contains(&noise_out));
+        assert_eq!(fetches(&exec.major), [out("src"), out("gn"), out("one")]);
+        assert_eq!(fetches(&exec.stage), [out("src")]);
     }
 
     #[test]

@@ -76,6 +76,7 @@ impl FromParams for Gain {
             .input("u", n_in)
             .output("y", n_out)
             .feedthrough("u", "y")
+            .time_invariant()
             .sample_time(cx.sample_time_or(SampleTime::Continuous));
         Ok(Gain { spec, k, scalar })
     }

@@ -78,6 +78,7 @@ impl FromParams for Sum {
         let spec = spec
             .output("y", width)
             .feedthrough_all()
+            .time_invariant()
             .sample_time(cx.sample_time_or(SampleTime::Continuous));
         Ok(Sum { spec, minus })
     }

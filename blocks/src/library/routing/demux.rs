@@ -58,6 +58,7 @@ impl FromParams for Demux {
         }
         let spec = spec
             .feedthrough_all()
+            .time_invariant()
             .sample_time(cx.sample_time_or(SampleTime::Continuous));
         Ok(Demux { spec })
     }

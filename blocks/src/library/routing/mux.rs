@@ -59,6 +59,7 @@ impl FromParams for Mux {
         let spec = spec
             .output("y", p.widths.iter().sum())
             .feedthrough_all()
+            .time_invariant()
             .sample_time(cx.sample_time_or(SampleTime::Continuous));
         Ok(Mux { spec })
     }

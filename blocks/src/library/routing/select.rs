@@ -69,6 +69,7 @@ impl FromParams for Select {
             .input("u", width)
             .output("y", p.indices.len())
             .feedthrough("u", "y")
+            .time_invariant()
             .sample_time(cx.sample_time_or(SampleTime::Continuous));
         Ok(Select {
             spec,

@@ -57,6 +57,7 @@ impl FromParams for Constant {
         };
         let spec = BlockSpec::new()
             .output("y", value.len())
+            .time_invariant()
             .sample_time(cx.sample_time_or(SampleTime::Continuous));
         Ok(Constant { spec, value })
     }
