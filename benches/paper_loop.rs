@@ -2,11 +2,16 @@
 //! with RK4 (180 000 steps, 61 blocks, 104 states), run by the framework without a log,
 //! with the diagram's default MCAP log (100 Hz) and with every signal at every step, and
 //! by the hand-fused loop of `tests/fused_paper.rs` (the same arithmetic as one function,
-//! checked bit-identical by `tests/fused_matches.rs`).
+//! checked bit-identical by `tests/fused_matches.rs`, and here again on the final plant
+//! state after the full flight).
 //!
 //! `cargo bench --bench paper_loop` prints a Markdown table of medians. `REPEAT=N`
 //! (default 5) sets the runs per mode, `STOP=S` shortens the flight, `ONLY=name` (one of
-//! `none`, `default`, `every`, `fused`) runs one mode alone, for a profiler.
+//! `none`, `default`, `every`, `fused`) runs one mode once, for a profiler.
+//!
+//! Besides wall time it reports CPU time per thread (Linux `/proc`): the simulation
+//! thread's, and the MCAP writer thread's. On a machine shared with other work, wall time
+//! measures the machine as much as the code; CPU time does not.
 
 #[path = "../tests/fused_paper.rs"]
 #[allow(dead_code)]
@@ -32,10 +37,8 @@ enum Log {
 fn plan(stop: f64, log: Log) -> Plan {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let set = parse_overrides(&[format!("sim.stop={stop}")]).expect("override");
-    let mut plan =
-        compile_file(&root.join("diagrams/paper_lissajous.yaml"), &set).unwrap_or_else(|e| {
-            panic!("{e}");
-        });
+    let mut plan = compile_file(&root.join("diagrams/paper_lissajous.yaml"), &set)
+        .unwrap_or_else(|e| panic!("{e}"));
     if log == Log::Everything {
         // What `log: { every: 1, signals: all }` would plan: every port of every block
         // (and the pose) at every step.
@@ -50,8 +53,7 @@ fn plan(stop: f64, log: Log) -> Plan {
     plan
 }
 
-/// CPU seconds this thread has run (Linux: `/proc/thread-self/schedstat`, in ns), so a
-/// loaded machine does not inflate the number the way it inflates wall time.
+/// CPU seconds of this thread (`/proc/thread-self/schedstat`, in ns).
 fn thread_cpu() -> f64 {
     std::fs::read_to_string("/proc/thread-self/schedstat")
         .ok()
@@ -59,14 +61,44 @@ fn thread_cpu() -> f64 {
         .map_or(f64::NAN, |ns| ns * 1e-9)
 }
 
-/// Wall and CPU seconds of this thread.
-struct Times {
-    wall: f64,
-    cpu: f64,
+/// CPU seconds of the whole process, exited threads included (`/proc/self/stat`, user
+/// and system time in clock ticks of 1/100 s).
+fn process_cpu() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    // Fields after the parenthesised command name; utime and stime are the 12th and 13th.
+    let rest = stat.rfind(')').map_or("", |i| &stat[i + 1..]);
+    let f: Vec<f64> = rest
+        .split_whitespace()
+        .map(|s| s.parse().unwrap_or(f64::NAN))
+        .collect();
+    f.get(11)
+        .zip(f.get(12))
+        .map_or(f64::NAN, |(u, s)| (u + s) / 100.0)
 }
 
-/// One framework run; its times, and the log's messages and bytes.
-fn framework(plan: &Plan, log: Log) -> (Times, u64, u64) {
+/// Times of one run.
+#[derive(Clone, Copy)]
+struct Times {
+    wall: f64,
+    /// The simulation thread.
+    cpu: f64,
+    /// Every other thread (the MCAP writer).
+    other: f64,
+}
+
+fn timed(f: impl FnOnce()) -> Times {
+    let (t0, c0, p0) = (Instant::now(), thread_cpu(), process_cpu());
+    f();
+    let (wall, cpu) = (t0.elapsed().as_secs_f64(), thread_cpu() - c0);
+    Times {
+        wall,
+        cpu,
+        other: (process_cpu() - p0 - cpu).max(0.0),
+    }
+}
+
+/// One framework run: its times, the log's messages and bytes, the final plant state.
+fn framework(plan: &Plan, log: Log) -> (Times, u64, u64, Vec<f64>) {
     let path =
         std::env::temp_dir().join(format!("ferrolink-bench-paper-{}.mcap", std::process::id()));
     let mut mcap = McapRecorder::new(&path, RunInfo::default());
@@ -76,31 +108,26 @@ fn framework(plan: &Plan, log: Log) -> (Times, u64, u64) {
     } else {
         &mut mcap
     };
-    let (t0, c0) = (Instant::now(), thread_cpu());
-    let out = Simulator::new(plan).run(rec, RunOptions::default());
-    let times = Times {
-        wall: t0.elapsed().as_secs_f64(),
-        cpu: thread_cpu() - c0,
-    };
-    assert_eq!(out.status, Status::Completed, "{:?}", out.status);
+    let mut sim = Simulator::new(plan);
+    let times = timed(|| {
+        let out = sim.run(rec, RunOptions::default());
+        assert_eq!(out.status, Status::Completed, "{:?}", out.status);
+    });
+    let quad = &plan.blocks[plan.block_index("quad").expect("a block `quad`")];
+    let plant = sim.continuous_state()[quad.xc.clone()].to_vec();
     let st = mcap.stats().unwrap_or_default();
     let _ = std::fs::remove_file(&path);
-    (times, st.messages, st.bytes)
+    (times, st.messages, st.bytes, plant)
 }
 
-/// One fused run; wall seconds. The final state goes through `black_box` so nothing is
-/// optimised away, and the constants come through it so nothing is folded in.
-fn fused(stop: f64) -> Times {
+/// One fused run: its times and final plant state. The loop's constants come through
+/// `black_box`, so nothing is folded into the code.
+fn fused(stop: f64) -> (Times, Vec<f64>) {
     let mut f = black_box(fused_paper::Fused::new(stop, 0));
-    let (t0, c0) = (Instant::now(), thread_cpu());
     let mut last = 0.0;
-    f.run(|_, x, _| last = x[10]);
-    let times = Times {
-        wall: t0.elapsed().as_secs_f64(),
-        cpu: thread_cpu() - c0,
-    };
-    black_box((last, &f.x));
-    times
+    let times = timed(|| f.run(|_, x, _| last = x[10]));
+    black_box(last);
+    (times, f.x[..fused_paper::PLANT].to_vec())
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -113,72 +140,88 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
+fn env<T: std::str::FromStr>(name: &str, default: T) -> T {
+    std::env::var(name)
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
+}
+
+const MODES: [(&str, Option<Log>); 4] = [
+    ("framework, no log (NullRecorder)", Some(Log::None)),
+    ("framework, default MCAP log (100 Hz)", Some(Log::Default)),
+    (
+        "framework, MCAP every signal every step",
+        Some(Log::Everything),
+    ),
+    ("hand-fused loop", None),
+];
+
 fn main() {
+    let stop: f64 = env("STOP", 180.0);
     if let Ok(only) = std::env::var("ONLY") {
-        return run_only(&only);
+        return run_only(&only, stop);
     }
-    let stop: f64 = std::env::var("STOP")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(180.0);
-    let repeat: usize = std::env::var("REPEAT")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(5)
-        .max(1);
+    let repeat: usize = env("REPEAT", 5).max(1);
     let steps = (stop / 0.001).round();
     println!(
         "paper_lissajous.yaml, {stop} s at dt = 1 ms, rk4 ({steps} steps), median of {repeat} runs\n"
     );
-    // Interleave the modes so a machine-wide slowdown hits them all alike.
-    let modes = [
-        ("framework, no log (NullRecorder)", Some(Log::None)),
-        ("framework, default MCAP log (100 Hz)", Some(Log::Default)),
-        (
-            "framework, MCAP every signal every step",
-            Some(Log::Everything),
-        ),
-        ("hand-fused loop", None),
-    ];
-    let plans: Vec<Option<Plan>> = modes
+    let plans: Vec<Option<Plan>> = MODES
         .iter()
         .map(|(_, m)| m.map(|l| plan(stop, l)))
         .collect();
-    let mut walls: Vec<Vec<f64>> = vec![Vec::new(); modes.len()];
-    let mut cpus: Vec<Vec<f64>> = vec![Vec::new(); modes.len()];
-    let mut logs = vec![(0u64, 0u64); modes.len()];
+    let mut times: Vec<Vec<Times>> = vec![Vec::new(); MODES.len()];
+    let mut logs = vec![(0u64, 0u64); MODES.len()];
+    let mut finals: Vec<Vec<f64>> = vec![Vec::new(); MODES.len()];
+    // Interleaved, so a slow spell of the machine hits every mode alike.
     for _ in 0..repeat {
-        for (i, (_, mode)) in modes.iter().enumerate() {
-            let times = match (mode, &plans[i]) {
+        for (i, (_, mode)) in MODES.iter().enumerate() {
+            let t = match (mode, &plans[i]) {
                 (Some(l), Some(p)) => {
-                    let (t, n, b) = framework(p, *l);
-                    logs[i] = (n, b);
+                    let (t, n, b, x) = framework(p, *l);
+                    (logs[i], finals[i]) = ((n, b), x);
                     t
                 }
-                _ => fused(stop),
+                _ => {
+                    let (t, x) = fused(stop);
+                    finals[i] = x;
+                    t
+                }
             };
-            walls[i].push(times.wall);
-            cpus[i].push(times.cpu);
+            times[i].push(t);
         }
     }
-    let wall: Vec<f64> = walls.into_iter().map(median).collect();
-    let cpu: Vec<f64> = cpus.into_iter().map(median).collect();
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    for (i, (name, _)) in MODES.iter().enumerate() {
+        assert_eq!(
+            bits(&finals[i]),
+            bits(&finals[3]),
+            "{name}: final plant state differs from the fused loop's"
+        );
+    }
+    let med = |i: usize, f: fn(&Times) -> f64| median(times[i].iter().map(f).collect());
+    let wall: Vec<f64> = (0..MODES.len()).map(|i| med(i, |t| t.wall)).collect();
+    let cpu: Vec<f64> = (0..MODES.len()).map(|i| med(i, |t| t.cpu)).collect();
+    let other: Vec<f64> = (0..MODES.len()).map(|i| med(i, |t| t.other)).collect();
     println!(
-        "| mode | wall s | CPU s | steps/s | real-time factor | / fused (wall, CPU) | / no log (wall, CPU) | log |"
+        "| mode | wall s | CPU s, simulation thread | CPU s, log writer | steps/s | real-time factor | / fused (wall; CPU) | / no log (wall; CPU) | log |"
     );
-    println!("|---|---:|---:|---:|---:|---:|---:|---|");
-    for (i, (name, mode)) in modes.iter().enumerate() {
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---|");
+    for (i, (name, mode)) in MODES.iter().enumerate() {
         let log = match logs[i] {
             (0, _) => "-".to_string(),
-            (n, b) => format!("{n} messages, {:.1} MB", b as f64 / 1e6),
+            (n, b) => format!("{n} messages, {:.0} MB", b as f64 / 1e6),
         };
-        let vs_unlogged = if mode.is_some() {
-            format!("{:.2}, {:.2}", wall[i] / wall[0], cpu[i] / cpu[0])
-        } else {
-            "-".into()
+        let (writer, vs_unlogged) = match (mode, logs[i]) {
+            (Some(_), (n, _)) if n > 0 => (
+                format!("{:.3}", other[i]),
+                format!("{:.2}; {:.2}", wall[i] / wall[0], cpu[i] / cpu[0]),
+            ),
+            _ => ("-".to_string(), "-".to_string()),
         };
         println!(
-            "| {name} | {:.3} | {:.3} | {:.0} | {:.0} | {:.2}, {:.2} | {vs_unlogged} | {log} |",
+            "| {name} | {:.3} | {:.3} | {writer} | {:.0} | {:.0} | {:.2}; {:.2} | {vs_unlogged} | {log} |",
             wall[i],
             cpu[i],
             steps / wall[i],
@@ -188,31 +231,27 @@ fn main() {
         );
     }
     println!(
-        "\nCPU s: CPU time of the simulation thread (the MCAP writer runs on a thread of its \
-         own); steps/s and real-time factor from wall time."
+        "\nsteps/s and real-time factor from wall time; final plant state of every mode \
+         bit-identical to the fused loop's."
     );
 }
 
-/// One mode alone, for `perf record`.
-fn run_only(only: &str) {
-    let stop: f64 = std::env::var("STOP")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(180.0);
+/// One mode once, for `perf record`.
+fn run_only(only: &str, stop: f64) {
     let log = match only {
         "none" => Log::None,
         "default" => Log::Default,
         "every" => Log::Everything,
         "fused" => {
-            let t = fused(stop);
+            let (t, _) = fused(stop);
             println!("hand-fused: {:.3} s wall, {:.3} s CPU", t.wall, t.cpu);
             return;
         }
         _ => panic!("ONLY must be none, default, every or fused, got {only}"),
     };
-    let (t, n, _) = framework(&plan(stop, log), log);
+    let (t, n, _, _) = framework(&plan(stop, log), log);
     println!(
-        "framework ({only}): {:.3} s wall, {:.3} s CPU, {n} messages",
-        t.wall, t.cpu
+        "framework ({only}): {:.3} s wall, {:.3} s CPU, {:.3} s CPU in other threads, {n} messages",
+        t.wall, t.cpu, t.other
     );
 }
