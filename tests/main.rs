@@ -4,6 +4,8 @@ mod baseline;
 mod common;
 mod docs;
 mod flight;
+mod fused_matches;
+mod fused_paper;
 mod invalid_cases;
 mod mcap_log;
 mod paper_loop;

@@ -9,10 +9,12 @@
 //! - metadata `report` (the resolved `report:` section, see [`report_record`]) when the
 //!   diagram has one;
 //! - the simulation thread copies floats into preallocated batches and hands them over a
-//!   bounded channel (backpressure, bounded memory); nothing allocates per step;
+//!   bounded queue ([`handoff`]: backpressure, bounded memory); nothing allocates per
+//!   step, blocked or not;
 //! - the same plan and seed give a byte-identical file (no wall-clock anywhere,
 //!   single-threaded zstd).
 
+pub mod handoff;
 pub mod layout;
 pub mod pose;
 pub mod read;
@@ -27,11 +29,10 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 
-use crossbeam::channel::{bounded, Receiver, Sender};
-
 use crate::passes::plan::Plan;
 use crate::recorder::{RecordError, Recorder};
 use crate::sim::{Outcome, Status};
+use handoff::{bounded, Receiver, Sender};
 use layout::{channel_plans, ChannelPlan};
 pub use run_record::RunInfo;
 use writer::{run_writer, Batch, ToWriter, WriteStats};
@@ -76,7 +77,7 @@ impl McapRecorder {
     }
 
     fn send_current(r: &mut Running) -> Result<(), RecordError> {
-        let next = r.free.recv().map_err(|_| "the log writer thread stopped")?;
+        let next = r.free.recv().ok_or("the log writer thread stopped")?;
         let full = std::mem::replace(&mut r.current, next);
         r.tx.send(ToWriter::Batch(full))
             .map_err(|_| "the log writer thread stopped")?;
