@@ -4,7 +4,7 @@
 use crate::check;
 use crate::contract::{fixed, fixed_mut, Block, BlockSpec, Context, Inputs, Outputs, State};
 use crate::library::dynamics::continuous_only;
-use crate::library::paper::common::sat;
+use crate::library::paper::common::{sat, states_and_rates};
 use crate::params::{BuildContext, FromParams, ParamError};
 use crate::registry::KindInfo;
 
@@ -132,9 +132,7 @@ impl Block for CommandedFilter {
     }
 
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
-        let z = fixed::<2>(x.xc);
-        let [d1, d2] = self.rhs(z, u.array::<1>()[0]);
-        *y.array() = [z[0], z[1], d1, d2];
+        states_and_rates(x.xc, y, |z| self.rhs(z, u.array::<1>()[0]));
     }
 
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
@@ -150,10 +148,7 @@ impl Block for CommandedFilter {
         y: &mut Outputs,
         dx: &mut [f64],
     ) {
-        let z = fixed::<2>(x.xc);
-        let d = self.rhs(z, u.array::<1>()[0]);
-        *y.array() = [z[0], z[1], d[0], d[1]];
-        *fixed_mut(dx) = d;
+        *fixed_mut(dx) = states_and_rates(x.xc, y, |z| self.rhs(z, u.array::<1>()[0]));
     }
 }
 

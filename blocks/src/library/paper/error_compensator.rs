@@ -4,6 +4,7 @@
 use crate::check;
 use crate::contract::{fixed, fixed_mut, Block, BlockSpec, Context, Inputs, Outputs, State};
 use crate::library::dynamics::continuous_only;
+use crate::library::paper::common::states_and_rates;
 use crate::params::{BuildContext, FromParams, ParamError};
 use crate::registry::KindInfo;
 
@@ -115,9 +116,7 @@ impl Block for ErrorCompensator {
     }
 
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
-        let xi = fixed::<2>(x.xc);
-        let [d1, d2] = self.rates(xi, u.array());
-        *y.array() = [xi[0], xi[1], d1, d2];
+        states_and_rates(x.xc, y, |xi| self.rates(xi, u.array()));
     }
 
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
@@ -133,10 +132,7 @@ impl Block for ErrorCompensator {
         y: &mut Outputs,
         dx: &mut [f64],
     ) {
-        let xi = fixed::<2>(x.xc);
-        let d = self.rates(xi, u.array());
-        *y.array() = [xi[0], xi[1], d[0], d[1]];
-        *fixed_mut(dx) = d;
+        *fixed_mut(dx) = states_and_rates(x.xc, y, |xi| self.rates(xi, u.array()));
     }
 }
 
