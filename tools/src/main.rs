@@ -11,6 +11,7 @@ mod cmd_report;
 mod cmd_rerun;
 mod cmd_run;
 mod cmd_test;
+mod escape;
 mod graph_view;
 mod progress;
 mod report;

@@ -4,79 +4,50 @@
 
 use std::fmt::Write as _;
 
-use super::ids::Ids;
-use super::model::{Cluster, Item, Look, View};
+use crate::escape::dot as escape;
+
+use super::model::{BlockView, Cluster, Look, View};
+use super::outline::{self, Syntax};
 
 /// The view as Graphviz DOT.
 pub fn render(view: &View) -> String {
-    let mut ids = Ids::default();
-    let nodes = ids.nodes(view.paths());
     let mut s = String::new();
     s.push_str("// ferrolink block graph: dashed = discrete, bold = continuous with state\n");
     s.push_str("digraph ferrolink {\n");
     s.push_str("  rankdir=LR;\n");
     s.push_str("  node [shape=box, fontname=\"Helvetica\"];\n");
     s.push_str("  edge [fontname=\"Helvetica\", fontsize=10];\n");
-    cluster(view, &view.root, &nodes, &mut ids, 1, &mut s);
-    for w in &view.wires {
-        let _ = writeln!(
-            s,
-            "  {} -> {} [label=\"{}\"];",
-            nodes[w.src],
-            nodes[w.dst],
-            escape(&view.wire_label(w))
-        );
-    }
+    outline::write(view, &Dot, &mut s);
     s.push_str("}\n");
     s
 }
 
-/// Writes the members of `c` at indentation `depth`, nested clusters as `subgraph cluster_*`.
-fn cluster(
-    view: &View,
-    c: &Cluster,
-    nodes: &[String],
-    ids: &mut Ids,
-    depth: usize,
-    s: &mut String,
-) {
-    let pad = "  ".repeat(depth);
-    for item in &c.items {
-        match item {
-            Item::Block(b) => {
-                let bv = &view.blocks[*b];
-                let label = escape(&format!("{}\n{}", bv.local(), bv.kind));
-                let style = match bv.look {
-                    Look::Plain => "",
-                    Look::Discrete => ", style=dashed",
-                    Look::Stateful => ", style=bold",
-                };
-                let _ = writeln!(s, "{pad}{} [label=\"{label}\"{style}];", nodes[*b]);
-            }
-            Item::Cluster(sub) => {
-                let id = ids.fresh(&sub.path);
-                let _ = writeln!(s, "{pad}subgraph cluster_{id} {{");
-                let _ = writeln!(s, "{pad}  label=\"{}\";", escape(&sub.title));
-                cluster(view, sub, nodes, ids, depth + 1, s);
-                let _ = writeln!(s, "{pad}}}");
-            }
-        }
-    }
-}
+/// DOT's [`Syntax`]: clusters as `subgraph cluster_*`.
+struct Dot;
 
-/// `s` as the inside of a DOT double-quoted string (a newline becomes `\n`).
-fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '\\' => out.push_str("\\\\"),
-            '"' => out.push_str("\\\""),
-            '\n' => out.push_str("\\n"),
-            '\r' => {}
-            c => out.push(c),
-        }
+impl Syntax for Dot {
+    fn block(&self, s: &mut String, pad: &str, node: &str, b: &BlockView) {
+        let label = escape(&format!("{}\n{}", b.local(), b.kind));
+        let style = match b.look {
+            Look::Plain => "",
+            Look::Discrete => ", style=dashed",
+            Look::Stateful => ", style=bold",
+        };
+        let _ = writeln!(s, "{pad}{node} [label=\"{label}\"{style}];");
     }
-    out
+
+    fn open(&self, s: &mut String, pad: &str, id: &str, c: &Cluster) {
+        let _ = writeln!(s, "{pad}subgraph cluster_{id} {{");
+        let _ = writeln!(s, "{pad}  label=\"{}\";", escape(&c.title));
+    }
+
+    fn close(&self, s: &mut String, pad: &str) {
+        let _ = writeln!(s, "{pad}}}");
+    }
+
+    fn wire(&self, s: &mut String, src: &str, dst: &str, label: &str) {
+        let _ = writeln!(s, "  {src} -> {dst} [label=\"{}\"];", escape(label));
+    }
 }
 
 #[cfg(test)]
@@ -160,11 +131,6 @@ mod tests {
         );
         // Braces balance: every cluster is closed.
         assert_eq!(dot.matches('{').count(), dot.matches('}').count(), "{dot}");
-    }
-
-    #[test]
-    fn labels_are_escaped() {
-        assert_eq!(escape("a \"b\" \\ c\nd"), "a \\\"b\\\" \\\\ c\\nd");
     }
 
     #[test]

@@ -3,26 +3,17 @@
 
 use std::fmt::Write as _;
 
-use super::ids::Ids;
-use super::model::{Cluster, Item, Look, View};
+use crate::escape::mermaid as escape;
+
+use super::model::{BlockView, Cluster, Look, View};
+use super::outline::{self, Syntax};
 
 /// The view as a Mermaid flowchart.
 pub fn render(view: &View) -> String {
-    let mut ids = Ids::default();
-    let nodes = ids.nodes(view.paths());
     let mut s = String::new();
     s.push_str("flowchart LR\n");
     s.push_str("  %% ferrolink block graph: dashed = discrete, bold = continuous with state\n");
-    cluster(view, &view.root, &nodes, &mut ids, 1, &mut s);
-    for w in &view.wires {
-        let _ = writeln!(
-            s,
-            "  {} -->|\"{}\"| {}",
-            nodes[w.src],
-            escape(&view.wire_label(w)),
-            nodes[w.dst]
-        );
-    }
+    let nodes = outline::write(view, &Mermaid, &mut s);
     let of = |l: Look| -> Vec<&str> {
         view.blocks
             .iter()
@@ -43,48 +34,26 @@ pub fn render(view: &View) -> String {
     s
 }
 
-/// Writes the members of `c` at indentation `depth`, nested clusters as `subgraph ... end`.
-fn cluster(
-    view: &View,
-    c: &Cluster,
-    nodes: &[String],
-    ids: &mut Ids,
-    depth: usize,
-    s: &mut String,
-) {
-    let pad = "  ".repeat(depth);
-    for item in &c.items {
-        match item {
-            Item::Block(b) => {
-                let bv = &view.blocks[*b];
-                let label = escape(&format!("{}\n{}", bv.local(), bv.kind));
-                let _ = writeln!(s, "{pad}{}[\"{label}\"]", nodes[*b]);
-            }
-            Item::Cluster(sub) => {
-                let id = ids.fresh(&sub.path);
-                let _ = writeln!(s, "{pad}subgraph {id} [\"{}\"]", escape(&sub.title));
-                cluster(view, sub, nodes, ids, depth + 1, s);
-                let _ = writeln!(s, "{pad}end");
-            }
-        }
-    }
-}
+/// Mermaid's [`Syntax`]: clusters as `subgraph ... end`.
+struct Mermaid;
 
-/// `s` as the inside of a Mermaid double-quoted label (entity codes for `"`, `<`, `#`;
-/// a newline becomes `<br/>`).
-fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("#quot;"),
-            '#' => out.push_str("#35;"),
-            '<' => out.push_str("#lt;"),
-            '\n' => out.push_str("<br/>"),
-            '\r' => {}
-            c => out.push(c),
-        }
+impl Syntax for Mermaid {
+    fn block(&self, s: &mut String, pad: &str, node: &str, b: &BlockView) {
+        let label = escape(&format!("{}\n{}", b.local(), b.kind));
+        let _ = writeln!(s, "{pad}{node}[\"{label}\"]");
     }
-    out
+
+    fn open(&self, s: &mut String, pad: &str, id: &str, c: &Cluster) {
+        let _ = writeln!(s, "{pad}subgraph {id} [\"{}\"]", escape(&c.title));
+    }
+
+    fn close(&self, s: &mut String, pad: &str) {
+        let _ = writeln!(s, "{pad}end");
+    }
+
+    fn wire(&self, s: &mut String, src: &str, dst: &str, label: &str) {
+        let _ = writeln!(s, "  {src} -->|\"{}\"| {dst}", escape(label));
+    }
 }
 
 #[cfg(test)]
@@ -125,13 +94,5 @@ mod tests {
         let closes = m.lines().filter(|l| l.trim() == "end").count();
         assert_eq!((opens, closes), (2, 2), "{m}");
         assert!(m.contains("  outer_acc -->|\"y -> u\"| k\n"), "{m}");
-    }
-
-    #[test]
-    fn labels_are_escaped() {
-        assert_eq!(
-            escape("a \"b\" <c> #1\nd"),
-            "a #quot;b#quot; #lt;c> #35;1<br/>d"
-        );
     }
 }

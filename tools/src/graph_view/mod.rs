@@ -5,6 +5,7 @@ pub mod dot;
 mod ids;
 pub mod mermaid;
 pub mod model;
+mod outline;
 pub mod svg;
 
 #[cfg(test)]

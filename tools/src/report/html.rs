@@ -8,6 +8,8 @@ mod tables;
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
+use crate::escape::html as escape;
+
 use super::figures::Figure;
 use super::metrics::Metrics;
 
@@ -115,22 +117,6 @@ fn anchor(file: &str) -> String {
             }
         })
         .collect()
-}
-
-/// Text safe inside HTML elements and double-quoted attributes.
-fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
 }
 
 #[cfg(test)]

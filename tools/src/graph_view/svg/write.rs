@@ -3,6 +3,8 @@
 
 use std::fmt::Write as _;
 
+use crate::escape::xml as escape;
+
 use super::super::model::{BlockView, Look, View};
 use super::geom::{Point, Rect};
 use super::layout::Scene;
@@ -227,19 +229,4 @@ fn num(v: f64) -> String {
     } else {
         format!("{sign}{}.{}", t / 10, t % 10)
     }
-}
-
-/// `s` with the XML special characters escaped.
-fn escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            c => out.push(c),
-        }
-    }
-    out
 }
