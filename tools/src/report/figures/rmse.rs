@@ -6,6 +6,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::canvas::{self, Area, DrawResult, FONT, RUN, VS};
 use super::series::{self, pretty};
 use super::{Ctx, Figure};
+use crate::report::format::significant;
 use crate::report::metrics::AxisRmse;
 
 const FILE: &str = "fig10_rmse.png";
@@ -153,14 +154,7 @@ fn draw_group(area: &Area, g: &Group) -> DrawResult {
 
 /// Three significant digits, scientific outside [0.01, 1000).
 fn format_value(v: f64) -> String {
-    if v == 0.0 {
-        "0".into()
-    } else if !(0.01..1000.0).contains(&v.abs()) {
-        format!("{v:.2e}")
-    } else {
-        let decimals = (2 - v.abs().log10().floor() as i32).max(0) as usize;
-        format!("{v:.decimals$}")
-    }
+    significant(v, 3, 0.01..1000.0)
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@
 use std::fmt::Write;
 
 use super::escape;
+use crate::report::format::significant;
 use crate::report::metrics::{AxisRmse, Metrics};
 
 /// The per-axis quantities, in table order, with their unit.
@@ -145,13 +146,8 @@ pub(super) fn number(x: f64) -> String {
         "NaN".into()
     } else if x.is_infinite() {
         if x > 0.0 { "∞" } else { "−∞" }.into()
-    } else if x == 0.0 {
-        "0".into()
-    } else if !(1e-3..1e5).contains(&x.abs()) {
-        format!("{x:.3e}")
     } else {
-        let decimals = (3 - x.abs().log10().floor() as i32).max(0) as usize;
-        format!("{x:.decimals$}")
+        significant(x, 4, 1e-3..1e5)
     }
 }
 
