@@ -16,15 +16,16 @@
 #[path = "../tests/fused_paper.rs"]
 #[allow(dead_code)]
 mod fused_paper;
+#[path = "../tests/paper_plan.rs"]
+mod paper_plan;
 
 use std::hint::black_box;
-use std::path::Path;
 use std::time::Instant;
 
-use ferrolink::graph::compile::parse_overrides;
 use ferrolink::graph::mcap_log::{McapRecorder, RunInfo};
 use ferrolink::graph::recorder::{NullRecorder, Recorder};
-use ferrolink::graph::{compile_file, Plan, RunOptions, Simulator, Status};
+use ferrolink::graph::{Plan, RunOptions, Simulator, Status};
+use paper_plan::paper_plan;
 
 /// How a mode logs.
 #[derive(Clone, Copy, PartialEq)]
@@ -34,23 +35,9 @@ enum Log {
     Everything,
 }
 
+/// The plan of a mode that logs as `log` says.
 fn plan(stop: f64, log: Log) -> Plan {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let set = parse_overrides(&[format!("sim.stop={stop}")]).expect("override");
-    let mut plan = compile_file(&root.join("diagrams/paper_lissajous.yaml"), &set)
-        .unwrap_or_else(|e| panic!("{e}"));
-    if log == Log::Everything {
-        // What `log: { every: 1, signals: all }` would plan: every port of every block
-        // (and the pose) at every step.
-        for b in &mut plan.blocks {
-            b.log_every = Some(1);
-            b.log_ports.iter_mut().for_each(|p| *p = true);
-        }
-        if let Some(p) = plan.pose.as_mut() {
-            p.every = 1;
-        }
-    }
-    plan
+    paper_plan(stop, log == Log::Everything)
 }
 
 /// CPU seconds of this thread (`/proc/thread-self/schedstat`, in ns).

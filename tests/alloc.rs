@@ -10,12 +10,14 @@
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
-use std::path::Path;
 
-use ferrolink::graph::compile::parse_overrides;
 use ferrolink::graph::mcap_log::{McapRecorder, RunInfo};
 use ferrolink::graph::recorder::{MemoryRecorder, NullRecorder, Recorder};
-use ferrolink::graph::{compile_file, Plan, RunOptions, Simulator, Status};
+use ferrolink::graph::{Plan, RunOptions, Simulator, Status};
+
+#[path = "paper_plan.rs"]
+mod paper_plan;
+use paper_plan::paper_plan;
 
 /// The system allocator, counting calls on threads whose flag is set.
 struct Counting;
@@ -67,22 +69,9 @@ const WARM_UP: u64 = 2 * 1024;
 /// Steps counted.
 const COUNTED: u64 = 20 * 1024;
 
-fn paper_plan(every_step: bool) -> Plan {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    let stop = (WARM_UP + COUNTED + 1024) as f64 * 1e-3;
-    let set = parse_overrides(&[format!("sim.stop={stop}")]).unwrap();
-    let mut plan = compile_file(&root.join("diagrams/paper_lissajous.yaml"), &set)
-        .unwrap_or_else(|e| panic!("{e}"));
-    if every_step {
-        for b in &mut plan.blocks {
-            b.log_every = Some(1);
-            b.log_ports.iter_mut().for_each(|p| *p = true);
-        }
-        if let Some(p) = plan.pose.as_mut() {
-            p.every = 1;
-        }
-    }
-    plan
+/// The paper loop, long enough for the warm-up and the counted steps.
+fn plan(every_step: bool) -> Plan {
+    paper_plan((WARM_UP + COUNTED + 1024) as f64 * 1e-3, every_step)
 }
 
 /// Runs `plan` into `rec` and returns the allocations and frees counted on this thread
@@ -137,19 +126,19 @@ fn the_counter_sees_allocations_on_this_thread() {
 
 #[test]
 fn no_allocation_per_step_without_a_log() {
-    let plan = paper_plan(false);
+    let plan = plan(false);
     assert_none("NullRecorder", count_in_steps(&plan, &mut NullRecorder));
 }
 
 #[test]
 fn no_allocation_per_step_recording_into_memory() {
-    let plan = paper_plan(false);
+    let plan = plan(false);
     let mut rec = MemoryRecorder::new(1);
     assert_none("MemoryRecorder every step", count_in_steps(&plan, &mut rec));
 }
 
 fn mcap(every_step: bool, name: &str) {
-    let plan = paper_plan(every_step);
+    let plan = plan(every_step);
     let path = std::env::temp_dir().join(format!(
         "ferrolink-alloc-{}-{name}.mcap",
         std::process::id()
