@@ -91,3 +91,13 @@ connections:
 log:
   every: 10
   pose: { position: quad.pos, attitude: quad.att }
+# What `ferrolink report` and `sweep` measure; RMSE "after ascent" is over t >= 20 s.
+report:
+  ascent: 20
+  position: quad.pos
+  reference: traj.pos
+  attitude: quad.att
+  attitude_reference: att_des.y
+  control: quad.u
+  rotor_speed: mix.omega
+  saturated: mix.saturated

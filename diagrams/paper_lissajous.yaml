@@ -102,3 +102,13 @@ connections:
   - pitch.U -> mix.u[2]
   - yaw.U -> mix.u[3]
 log: { every: 10, pose: { position: quad.pos, attitude: quad.att } }
+# What `ferrolink report` and `sweep` measure; RMSE "after ascent" is over t >= 20 s.
+report:
+  ascent: 20
+  position: quad.pos
+  reference: traj.pos
+  attitude: quad.att
+  attitude_reference: [p2a.phi_des, p2a.theta_des, psi_des.y]
+  control: quad.u
+  rotor_speed: mix.omega
+  saturated: mix.saturated
