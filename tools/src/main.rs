@@ -9,11 +9,13 @@ mod cmd_graph;
 mod cmd_inspect;
 mod cmd_rerun;
 mod cmd_run;
+mod cmd_sweep;
 mod cmd_test;
 mod progress;
 // Used by `ferrolink report` (next commit) and by `sweep`.
 #[allow(dead_code)]
 mod report;
+mod sweep;
 mod test_expect;
 
 use std::path::PathBuf;
@@ -99,6 +101,47 @@ enum Command {
         /// A kind to document in full.
         kind: Option<String>,
     },
+    /// Run a diagram over a grid of parameter values and seeds, in parallel, and
+    /// tabulate each case's report metrics (summary.csv, summary.md).
+    ///
+    /// Cases: the product of the `--set` axes, the first varying slowest, times
+    /// `--seeds` replicates innermost. Replicate 0 runs with the diagram's seed, replicate
+    /// r with SplitMix64(seed, r); every grid point gets the same seeds.
+    Sweep {
+        /// The diagram file (not with `--collect`).
+        #[arg(required_unless_present = "collect")]
+        file: Option<PathBuf>,
+        /// `NAME=a,b,c` (a list; brackets and quotes keep `[1, 2]` one value),
+        /// `NAME=lo:hi:n` (n evenly spaced values, ends included), or `NAME=VALUE` (fixed).
+        /// Repeatable; NAME as for `run`.
+        #[arg(long = "set", value_name = "NAME=SPEC")]
+        set: Vec<String>,
+        /// Stop time in seconds (same as `--set sim.stop=S`).
+        #[arg(long, value_name = "S")]
+        stop: Option<f64>,
+        /// Monte Carlo: run every grid point with N seeds.
+        #[arg(long, value_name = "N", default_value_t = 1)]
+        seeds: u64,
+        /// Cases run at once (default: one per core).
+        #[arg(long, short, value_name = "J")]
+        jobs: Option<usize>,
+        /// Output folder (summary.csv, summary.md, shard files, case logs).
+        #[arg(long, short, value_name = "DIR", default_value = "sweep")]
+        out: PathBuf,
+        /// Also log every case to DIR/case-NNNN.mcap.
+        #[arg(long)]
+        mcap: bool,
+        /// Run only the cases with index % N == I (I from 0 to N-1) and write
+        /// DIR/summary.shard-I-of-N.csv.
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+        /// Merge DIR/summary.shard-*-of-N.csv into DIR/summary.csv and summary.md.
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["file", "set", "stop", "jobs", "mcap", "shard"])]
+        collect: Option<PathBuf>,
+        /// Print nothing but errors.
+        #[arg(long, short)]
+        quiet: bool,
+    },
     /// Run YAML test cases: a diagram plus `expect` assertions on its signals.
     Test {
         /// Test case files.
@@ -128,6 +171,29 @@ fn main() -> ExitCode {
         Command::Graph { file, format, set } => cmd_graph::graph(&file, format, &set),
         Command::Blocks { kind } => cmd_blocks::blocks(kind.as_deref()),
         Command::Test { cases } => cmd_test::test(&cases),
+        Command::Sweep {
+            file,
+            set,
+            stop,
+            seeds,
+            jobs,
+            out,
+            mcap,
+            shard,
+            collect,
+            quiet,
+        } => cmd_sweep::sweep(cmd_sweep::Args {
+            file,
+            set,
+            stop,
+            seeds,
+            jobs,
+            out,
+            mcap,
+            shard,
+            collect,
+            quiet,
+        }),
     };
     ExitCode::from(code)
 }
@@ -147,18 +213,22 @@ pub fn tool_name() -> String {
 /// The command line as typed, with arguments quoted where a shell would need it.
 pub fn command_line() -> String {
     std::env::args()
-        .map(|a| {
-            if !a.is_empty()
-                && a.chars()
-                    .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+".contains(c))
-            {
-                a
-            } else {
-                format!("'{}'", a.replace('\'', "'\\''"))
-            }
-        })
+        .map(|a| shell_word(&a))
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// `word` as a shell reads it back: as it is when safe, else in single quotes.
+pub fn shell_word(word: &str) -> String {
+    if !word.is_empty()
+        && word
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_./=:,+".contains(c))
+    {
+        word.to_string()
+    } else {
+        format!("'{}'", word.replace('\'', "'\\''"))
+    }
 }
 
 /// Compiles `file` with `--set` arguments, printing errors to stderr.

@@ -10,15 +10,22 @@ pub struct Progress {
     start: Instant,
     bar: Option<ProgressBar>,
     enabled: bool,
+    unit: &'static str,
 }
 
 impl Progress {
     /// A progress reporter; silent when `quiet` or when stderr is not a terminal.
     pub fn new(quiet: bool) -> Self {
+        Self::counting(quiet, "steps")
+    }
+
+    /// A progress reporter counting `unit` (`steps`, `cases`) instead of steps.
+    pub fn counting(quiet: bool, unit: &'static str) -> Self {
         Progress {
             start: Instant::now(),
             bar: None,
             enabled: !quiet && std::io::stderr().is_terminal(),
+            unit,
         }
     }
 
@@ -30,9 +37,10 @@ impl Progress {
         if self.bar.is_none() && self.start.elapsed() > Duration::from_secs(1) {
             let bar = ProgressBar::new(total);
             bar.set_style(
-                ProgressStyle::with_template(
-                    "{elapsed_precise} [{bar:40}] {pos}/{len} steps, eta {eta}",
-                )
+                ProgressStyle::with_template(&format!(
+                    "{{elapsed_precise}} [{{bar:40}}] {{pos}}/{{len}} {}, eta {{eta}}",
+                    self.unit
+                ))
                 .unwrap_or_else(|_| ProgressStyle::default_bar())
                 .progress_chars("=> "),
             );
