@@ -107,6 +107,21 @@ pub fn run_all(jobs: &[Job], opts: &Options, mut done: impl FnMut(&CaseResult)) 
     results
 }
 
+/// The `ferrolink run` command that runs the case alone, recorded in its log: the log
+/// then reads the same whichever sweep, job count or folder produced it.
+fn run_command(file: &Path, sets: &[String]) -> String {
+    let mut words = vec![
+        "ferrolink".to_string(),
+        "run".into(),
+        crate::shell_word(&file.display().to_string()),
+    ];
+    for s in sets {
+        words.push("--set".into());
+        words.push(crate::shell_word(s));
+    }
+    words.join(" ")
+}
+
 /// Compiles and runs one case; a panic anywhere becomes an error row.
 fn run_one(job: &Job, opts: &Options) -> CaseResult {
     let started = Instant::now();
@@ -149,7 +164,7 @@ fn simulate(job: &Job, opts: &Options) -> CaseOutcome {
             let mut mcap = McapRecorder::new(
                 &dir.join(format!("{name}.mcap")),
                 RunInfo {
-                    command_line: crate::command_line(),
+                    command_line: run_command(opts.file, &job.sets),
                     overrides: job.sets.clone(),
                     tool: crate::tool_name(),
                 },

@@ -137,7 +137,11 @@ pub fn row(
         CaseOutcome::Error(e) => {
             cells.extend(cols.iter().map(|_| String::new()));
             cells.push(String::new());
-            cells.push(format!("error: {}", first_line(e)));
+            // `file:line:col: error: what` reads `error: file:line:col: what`.
+            cells.push(format!(
+                "error: {}",
+                first_line(e).replacen(": error: ", ": ", 1)
+            ));
         }
     }
     cells
