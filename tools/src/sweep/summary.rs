@@ -157,9 +157,14 @@ pub fn header(params: &[String], cols: &[Column]) -> Vec<String> {
     h
 }
 
-/// A number in full: the shortest text that reads back as the same f64.
-fn num(v: f64) -> String {
-    format!("{v}")
+/// A number in full: the shortest text that reads back as the same f64 (and `0` for
+/// `-0`, which an empty float sum gives).
+pub fn num(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else {
+        format!("{v}")
+    }
 }
 
 fn first_line(s: &str) -> String {

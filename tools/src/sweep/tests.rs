@@ -11,7 +11,7 @@ use super::csv;
 use super::record::ReportRecorder;
 use super::seed::derive;
 use super::shard::{is_shard_file, merge, shard_file, Shard};
-use super::summary::{sig4, Table};
+use super::summary::{num, sig4, Table};
 use crate::report::data::RunData;
 
 fn values(arg: &str) -> Vec<String> {
@@ -305,7 +305,7 @@ fn statistics_go_per_point_over_the_runs_that_did_not_diverge() {
 }
 
 #[test]
-fn four_significant_digits() {
+fn numbers_in_full_and_to_four_digits() {
     assert_eq!(sig4(0.0123456), "0.01235");
     assert_eq!(sig4(754.66), "754.7");
     assert_eq!(sig4(2.0), "2.000");
@@ -314,6 +314,9 @@ fn four_significant_digits() {
     assert_eq!(sig4(123456.0), "1.235e5");
     assert_eq!(sig4(0.00012345), "1.234e-4");
     assert_eq!(sig4(f64::NAN), "NaN");
+    assert_eq!(num(-0.0), "0");
+    assert_eq!(num(0.1 + 0.2), "0.30000000000000004");
+    assert_eq!(num([0.0f64; 0].iter().sum()), "0");
 }
 
 fn servo() -> PathBuf {
