@@ -22,8 +22,9 @@ pub fn status_text(status: &Status) -> String {
     }
 }
 
-// The entry points of `sweep`, which runs its cases in memory; until it lands only the
-// tests call them.
+// The in-memory counterpart of `from_mcap`: the tests check that a run read from its log
+// and from a full MemoryRecorder give the same RunData, and that the sweep's own
+// report-signal recorder agrees with both. The binary itself does not call it.
 #[allow(dead_code)]
 impl RunData {
     /// The report's signals of `plan` recorded by `rec`. Each element is sampled as the
