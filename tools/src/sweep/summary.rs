@@ -2,7 +2,7 @@
 //!
 //! Columns: `case`, `seed`, every swept parameter (as named in `--set`), then the
 //! metrics the diagram's `report:` section allows: position RMSE after the ascent per
-//! axis (`pos_rmse_x`, m), attitude RMSE after the ascent per axis (`att_rmse_roll`,
+//! axis (`pos_rmse_x`, m), attitude RMSE after the ascent per axis (`att_rmse_phi`,
 //! rad), `peak_rotor_speed` (rad/s), `saturation_time` (s), `max_tilt` (largest |roll|
 //! or |pitch|, rad), then `diverged` (`yes`/`no`) and `status` (`completed`,
 //! `failed: ...`, `error: ...` for a case that did not compile). CSV numbers are written
