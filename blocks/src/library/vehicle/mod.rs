@@ -10,6 +10,7 @@
 //! kinds cannot disagree about them.
 
 use crate::check;
+use crate::contract::BlockSpec;
 use crate::params::ParamError;
 use crate::registry::KindInfo;
 
@@ -36,6 +37,61 @@ pub(crate) const X_LABELS: [&str; 12] = [
 ];
 /// Labels of the 6-element disturbance port `d`.
 pub(crate) const D_LABELS: [&str; 6] = ["phi", "theta", "psi", "x", "y", "z"];
+
+/// The airframe of Table 1 that both plants take as parameters, validated once here so
+/// the two kinds check their shared fields alike.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Airframe {
+    /// Mass m (kg).
+    pub m: f64,
+    /// Arm length l (m).
+    pub l: f64,
+    /// Thrust coefficient b (N s²).
+    pub b: f64,
+    /// Drag coefficient d (N m s²).
+    pub d: f64,
+    /// Rotor inertia J_r (kg m²).
+    pub jr: f64,
+    /// Airframe inertias I_x, I_y, I_z (kg m²).
+    pub inertia: [f64; 3],
+    /// Gravity g (m/s²).
+    pub g: f64,
+}
+
+impl Airframe {
+    /// The fields as given, each checked under its parameter name: mass, arm,
+    /// thrust_coeff, drag_coeff, ix, iy, iz positive; rotor_inertia and g non-negative.
+    pub(crate) fn checked(self) -> Result<Self, ParamError> {
+        let [ix, iy, iz] = self.inertia;
+        Ok(Airframe {
+            m: check::positive("mass", self.m)?,
+            l: check::positive("arm", self.l)?,
+            b: check::positive("thrust_coeff", self.b)?,
+            d: check::positive("drag_coeff", self.d)?,
+            jr: check::non_negative("rotor_inertia", self.jr)?,
+            inertia: [
+                check::positive("ix", ix)?,
+                check::positive("iy", iy)?,
+                check::positive("iz", iz)?,
+            ],
+            g: check::non_negative("g", self.g)?,
+        })
+    }
+}
+
+/// The ports both plants share, in order: inputs `omega` (4), `d` (6); outputs `pos`,
+/// `att`, `vel`, `rates` (3 each), `x` (12), `u` (4). Each kind adds its own after.
+pub(crate) fn plant_ports() -> BlockSpec {
+    BlockSpec::new()
+        .input_with("omega", 4, &OMEGA_LABELS, "rad/s")
+        .input_with("d", 6, &D_LABELS, "rad/s^2, m/s^2")
+        .output_with("pos", 3, &["x", "y", "z"], "m")
+        .output_with("att", 3, &["phi", "theta", "psi"], "rad")
+        .output_with("vel", 3, &["vx", "vy", "vz"], "m/s")
+        .output_with("rates", 3, &["dphi", "dtheta", "dpsi"], "rad/s")
+        .output_with("x", 12, &X_LABELS, "rad, rad/s, m, m/s")
+        .output_with("u", 4, &U_LABELS, "N, N m")
+}
 
 /// Eq. (4): `[U_p, U_φ, U_θ, U_ψ]` from the four squared rotor speeds `w2`.
 ///

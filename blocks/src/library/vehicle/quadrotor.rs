@@ -1,10 +1,9 @@
 //! The `quadrotor` block: the paper's 12-state quadrotor model, eq. (6), driven by rotor
 //! speeds through eq. (4).
 
-use crate::check;
 use crate::contract::{fixed, fixed_mut, Block, BlockSpec, Context, Inputs, Outputs, State};
 use crate::library::dynamics::continuous_only;
-use crate::library::vehicle::{array, eq4, omega_r, D_LABELS, OMEGA_LABELS, U_LABELS, X_LABELS};
+use crate::library::vehicle::{array, eq4, omega_r, plant_ports, Airframe};
 use crate::params::{BuildContext, FromParams, ParamError};
 use crate::registry::KindInfo;
 
@@ -108,25 +107,26 @@ impl FromParams for Quadrotor {
 
     fn from_params(p: QuadrotorParams, cx: &BuildContext) -> Result<Self, ParamError> {
         let st = continuous_only(cx, "quadrotor")?;
-        let m = check::positive("mass", p.mass)?;
-        let l = check::positive("arm", p.arm)?;
-        let b = check::positive("thrust_coeff", p.thrust_coeff)?;
-        let d = check::positive("drag_coeff", p.drag_coeff)?;
-        let jr = check::non_negative("rotor_inertia", p.rotor_inertia)?;
-        let ix = check::positive("ix", p.ix)?;
-        let iy = check::positive("iy", p.iy)?;
-        let iz = check::positive("iz", p.iz)?;
-        let g = check::non_negative("g", p.g)?;
+        let Airframe {
+            m,
+            l,
+            b,
+            d,
+            jr,
+            inertia: [ix, iy, iz],
+            g,
+        } = Airframe {
+            m: p.mass,
+            l: p.arm,
+            b: p.thrust_coeff,
+            d: p.drag_coeff,
+            jr: p.rotor_inertia,
+            inertia: [p.ix, p.iy, p.iz],
+            g: p.g,
+        }
+        .checked()?;
         let x0 = array::<12>("x0", &p.x0)?;
-        let spec = BlockSpec::new()
-            .input_with("omega", 4, &OMEGA_LABELS, "rad/s")
-            .input_with("d", 6, &D_LABELS, "rad/s^2, m/s^2")
-            .output_with("pos", 3, &["x", "y", "z"], "m")
-            .output_with("att", 3, &["phi", "theta", "psi"], "rad")
-            .output_with("vel", 3, &["vx", "vy", "vz"], "m/s")
-            .output_with("rates", 3, &["dphi", "dtheta", "dpsi"], "rad/s")
-            .output_with("x", 12, &X_LABELS, "rad, rad/s, m, m/s")
-            .output_with("u", 4, &U_LABELS, "N, N m")
+        let spec = plant_ports()
             .feedthrough("omega", "u")
             .continuous_states(12)
             .sample_time(st);

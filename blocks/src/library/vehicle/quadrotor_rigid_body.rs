@@ -6,7 +6,7 @@ use crate::check;
 use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, State};
 use crate::library::dynamics::continuous_only;
 use crate::library::vehicle::{
-    array, eq4, omega_r, rotor_limits, D_LABELS, OMEGA_LABELS, U_LABELS, X_LABELS,
+    array, eq4, omega_r, plant_ports, rotor_limits, Airframe, OMEGA_LABELS,
 };
 use crate::params::{BuildContext, FromParams, ParamError};
 use crate::registry::KindInfo;
@@ -131,15 +131,24 @@ impl FromParams for QuadrotorRigidBody {
 
     fn from_params(p: QuadrotorRigidBodyParams, cx: &BuildContext) -> Result<Self, ParamError> {
         let st = continuous_only(cx, "quadrotor_rigid_body")?;
-        let m = check::positive("mass", p.mass)?;
-        let l = check::positive("arm", p.arm)?;
-        let b = check::positive("thrust_coeff", p.thrust_coeff)?;
-        let d = check::positive("drag_coeff", p.drag_coeff)?;
-        let jr = check::non_negative("rotor_inertia", p.rotor_inertia)?;
-        let ix = check::positive("ix", p.ix)?;
-        let iy = check::positive("iy", p.iy)?;
-        let iz = check::positive("iz", p.iz)?;
-        let g = check::non_negative("g", p.g)?;
+        let Airframe {
+            m,
+            l,
+            b,
+            d,
+            jr,
+            inertia: [ix, iy, iz],
+            g,
+        } = Airframe {
+            m: p.mass,
+            l: p.arm,
+            b: p.thrust_coeff,
+            d: p.drag_coeff,
+            jr: p.rotor_inertia,
+            inertia: [p.ix, p.iy, p.iz],
+            g: p.g,
+        }
+        .checked()?;
         let tau = check::positive("tau_motor", p.tau_motor)?;
         let (omega_min, omega_max) = rotor_limits(p.omega_min, p.omega_max)?;
         let x0 = array::<12>("x0", &p.x0)?;
@@ -169,15 +178,7 @@ impl FromParams for QuadrotorRigidBody {
         let pqr = body_rates(x0[0], x0[2], [x0[1], x0[3], x0[5]]);
         (xc0[1], xc0[3], xc0[5]) = (pqr[0], pqr[1], pqr[2]);
         xc0[12..].copy_from_slice(&omega0);
-        let spec = BlockSpec::new()
-            .input_with("omega", 4, &OMEGA_LABELS, "rad/s")
-            .input_with("d", 6, &D_LABELS, "rad/s^2, m/s^2")
-            .output_with("pos", 3, &["x", "y", "z"], "m")
-            .output_with("att", 3, &["phi", "theta", "psi"], "rad")
-            .output_with("vel", 3, &["vx", "vy", "vz"], "m/s")
-            .output_with("rates", 3, &["dphi", "dtheta", "dpsi"], "rad/s")
-            .output_with("x", 12, &X_LABELS, "rad, rad/s, m, m/s")
-            .output_with("u", 4, &U_LABELS, "N, N m")
+        let spec = plant_ports()
             .output_with("omega_actual", 4, &OMEGA_LABELS, "rad/s")
             .continuous_states(16)
             .sample_time(st);
