@@ -4,7 +4,7 @@
 //! - [`cases`]: `--set` specs (lists, `lo:hi:n`) and their Cartesian product, in order;
 //! - [`seed`]: each case's seed, derived from the base seed and the replicate;
 //! - [`run`]: the worker pool that compiles and runs each case;
-//! - [`record`]: the in-memory recorder of the report signals;
+//! - the in-memory recorder of the report signals is `report::recorder`, shared with `run`;
 //! - [`summary`], [`aggregate`], [`csv`]: the table, its statistics, its files;
 //! - [`shard`], [`fingerprint`]: `--shard I/N` and `--collect DIR`.
 
@@ -12,7 +12,6 @@ pub mod aggregate;
 pub mod cases;
 pub mod csv;
 pub mod fingerprint;
-pub mod record;
 pub mod run;
 pub mod seed;
 pub mod shard;

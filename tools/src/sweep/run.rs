@@ -17,8 +17,8 @@ use ferrolink_graph::mcap_log::{McapRecorder, RunInfo};
 use ferrolink_graph::recorder::Tee;
 use ferrolink_graph::{RunOptions, Simulator};
 
-use super::record::ReportRecorder;
 use crate::report::metrics::Metrics;
+use crate::report::recorder::ReportRecorder;
 
 /// One case to run.
 #[derive(Debug, Clone)]
@@ -149,10 +149,15 @@ fn simulate(job: &Job, opts: &Options) -> CaseOutcome {
         Ok(p) => p,
         Err(e) => return CaseOutcome::Error(e.to_string()),
     };
-    let mut rec = match ReportRecorder::new(&plan) {
-        Ok(r) => r,
-        Err(e) => return CaseOutcome::Error(format!("{}: error: {e}", opts.file.display())),
+    let Some(report) = plan.report.as_ref() else {
+        return CaseOutcome::Error(format!(
+            "{}: error: the diagram has no `report:` section: a sweep tabulates its metrics",
+            opts.file.display()
+        ));
     };
+    // The same recorder as `ferrolink run`'s summary: the report's signals only, each
+    // at its log rate, preallocated.
+    let mut rec = ReportRecorder::new(report);
     let mut sim = Simulator::new(&plan);
     let run_opts = || RunOptions {
         progress: None,
@@ -177,6 +182,6 @@ fn simulate(job: &Job, opts: &Options) -> CaseOutcome {
         }
         None => sim.run(&mut rec, run_opts()),
     };
-    let data = rec.into_run_data(&plan, &name, &outcome);
+    let data = rec.run_data(&plan, &name, &outcome);
     CaseOutcome::Ran(Box::new(Metrics::compute(&data)))
 }

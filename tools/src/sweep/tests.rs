@@ -8,11 +8,11 @@ use ferrolink_graph::{RunOptions, Simulator};
 
 use super::cases::{expand, parse_axes, Axis, Case};
 use super::csv;
-use super::record::ReportRecorder;
 use super::seed::derive;
 use super::shard::{is_shard_file, merge, shard_file, Shard};
 use super::summary::{num, sig4, Table};
 use crate::report::data::RunData;
+use crate::report::recorder::ReportRecorder;
 
 fn values(arg: &str) -> Vec<String> {
     Axis::parse(arg).unwrap().values
@@ -330,10 +330,10 @@ fn the_report_recorder_samples_as_the_full_memory_recorder_does() {
     let outcome = Simulator::new(&plan).run(&mut full, RunOptions::default());
     let mut expected = RunData::from_memory(&plan, &full, "case-0000").unwrap();
     expected.set_outcome(&outcome);
-    let mut rec = ReportRecorder::new(&plan).unwrap();
+    let mut rec = ReportRecorder::new(plan.report.as_ref().unwrap());
     let outcome2 = Simulator::new(&plan).run(&mut rec, RunOptions::default());
     assert_eq!(outcome, outcome2);
-    let got = rec.into_run_data(&plan, "case-0000", &outcome2);
+    let got = rec.run_data(&plan, "case-0000", &outcome2);
     assert_eq!(got, expected);
     // The two log rates: the motor every 4 steps, the reference every 10.
     let position = &got.roles[&ferrolink_graph::report_spec::Role::Position][0];
