@@ -244,19 +244,8 @@ pub fn short(cell: &str) -> String {
     }
 }
 
-/// `v` with 4 significant digits: fixed notation from 0.001 to 99999, else scientific.
+/// `v` with 4 significant digits: fixed notation from 0.001 to 99999, else scientific
+/// (the report's [`significant`](crate::report::format::significant) format).
 pub fn sig4(v: f64) -> String {
-    if !v.is_finite() {
-        return format!("{v}");
-    }
-    if v == 0.0 {
-        return "0".into();
-    }
-    let mag = v.abs().log10().floor() as i32;
-    if (-3..5).contains(&mag) {
-        let decimals = (3 - mag).max(0) as usize;
-        format!("{v:.decimals$}")
-    } else {
-        format!("{v:.3e}")
-    }
+    crate::report::format::significant(v, 4, 1e-3..1e5)
 }
