@@ -18,12 +18,18 @@
 mod fused_paper;
 #[path = "../tests/paper_plan.rs"]
 mod paper_plan;
+/// The kernel `ferrolink codegen diagrams/paper_lissajous.yaml` generates (committed;
+/// `tests/kernels.rs` checks it is current).
+mod kernel {
+    include!("../tests/kernels/paper_lissajous.rs");
+}
 
 use std::hint::black_box;
 use std::time::Instant;
 
 use ferrolink::graph::mcap_log::{McapRecorder, RunInfo};
 use ferrolink::graph::recorder::{NullRecorder, Recorder};
+use ferrolink::graph::sim::Kernel;
 use ferrolink::graph::{Plan, RunOptions, Simulator, Status};
 use paper_plan::paper_plan;
 
@@ -84,8 +90,22 @@ fn timed(f: impl FnOnce()) -> Times {
     }
 }
 
-/// One framework run: its times, the log's messages and bytes, the final plant state.
-fn framework(plan: &Plan, log: Log) -> (Times, u64, u64, Vec<f64>) {
+/// One framework run: its times, the log's messages and bytes, the final plant state;
+/// with `generated`, evaluated by the generated kernel instead of the interpreter.
+fn framework(plan: &Plan, log: Log, generated: bool) -> (Times, u64, u64, Vec<f64>) {
+    if generated {
+        let k = kernel::PaperLissajous::new(plan).unwrap_or_else(|e| panic!("{e}"));
+        framework_with(plan, log, Simulator::with_kernel(plan, k))
+    } else {
+        framework_with(plan, log, Simulator::new(plan))
+    }
+}
+
+fn framework_with<K: Kernel>(
+    plan: &Plan,
+    log: Log,
+    mut sim: Simulator<'_, K>,
+) -> (Times, u64, u64, Vec<f64>) {
     let path =
         std::env::temp_dir().join(format!("ferrolink-bench-paper-{}.mcap", std::process::id()));
     let mut mcap = McapRecorder::new(&path, RunInfo::default());
@@ -95,7 +115,6 @@ fn framework(plan: &Plan, log: Log) -> (Times, u64, u64, Vec<f64>) {
     } else {
         &mut mcap
     };
-    let mut sim = Simulator::new(plan);
     let times = timed(|| {
         let out = sim.run(rec, RunOptions::default());
         assert_eq!(out.status, Status::Completed, "{:?}", out.status);
@@ -134,15 +153,27 @@ fn env<T: std::str::FromStr>(name: &str, default: T) -> T {
         .unwrap_or(default)
 }
 
-const MODES: [(&str, Option<Log>); 4] = [
-    ("framework, no log (NullRecorder)", Some(Log::None)),
-    ("framework, default MCAP log (100 Hz)", Some(Log::Default)),
+/// A mode: how the framework logs and whether it runs the generated kernel, or the
+/// fused loop (`None`).
+type Mode = Option<(Log, bool)>;
+
+const MODES: [(&str, Mode); 5] = [
+    ("framework, no log (NullRecorder)", Some((Log::None, false))),
+    (
+        "framework, generated kernel, no log",
+        Some((Log::None, true)),
+    ),
+    (
+        "framework, default MCAP log (100 Hz)",
+        Some((Log::Default, false)),
+    ),
     (
         "framework, MCAP every signal every step",
-        Some(Log::Everything),
+        Some((Log::Everything, false)),
     ),
     ("hand-fused loop", None),
 ];
+const FUSED: usize = MODES.len() - 1;
 
 fn main() {
     let stop: f64 = env("STOP", 180.0);
@@ -156,7 +187,7 @@ fn main() {
     );
     let plans: Vec<Option<Plan>> = MODES
         .iter()
-        .map(|(_, m)| m.map(|l| plan(stop, l)))
+        .map(|(_, m)| m.map(|(l, _)| plan(stop, l)))
         .collect();
     let mut times: Vec<Vec<Times>> = vec![Vec::new(); MODES.len()];
     let mut logs = vec![(0u64, 0u64); MODES.len()];
@@ -165,8 +196,8 @@ fn main() {
     for _ in 0..repeat {
         for (i, (_, mode)) in MODES.iter().enumerate() {
             let t = match (mode, &plans[i]) {
-                (Some(l), Some(p)) => {
-                    let (t, n, b, x) = framework(p, *l);
+                (Some((l, g)), Some(p)) => {
+                    let (t, n, b, x) = framework(p, *l, *g);
                     (logs[i], finals[i]) = ((n, b), x);
                     t
                 }
@@ -183,7 +214,7 @@ fn main() {
     for (i, (name, _)) in MODES.iter().enumerate() {
         assert_eq!(
             bits(&finals[i]),
-            bits(&finals[3]),
+            bits(&finals[FUSED]),
             "{name}: final plant state differs from the fused loop's"
         );
     }
@@ -213,8 +244,8 @@ fn main() {
             cpu[i],
             steps / wall[i],
             stop / wall[i],
-            wall[i] / wall[3],
-            cpu[i] / cpu[3],
+            wall[i] / wall[FUSED],
+            cpu[i] / cpu[FUSED],
         );
     }
     println!(
@@ -229,14 +260,19 @@ fn run_only(only: &str, stop: f64) {
         "none" => Log::None,
         "default" => Log::Default,
         "every" => Log::Everything,
+        "generated" => {
+            let (t, _, _, _) = framework(&plan(stop, Log::None), Log::None, true);
+            println!("generated kernel: {:.3} s wall, {:.3} s CPU", t.wall, t.cpu);
+            return;
+        }
         "fused" => {
             let (t, _) = fused(stop);
             println!("hand-fused: {:.3} s wall, {:.3} s CPU", t.wall, t.cpu);
             return;
         }
-        _ => panic!("ONLY must be none, default, every or fused, got {only}"),
+        _ => panic!("ONLY must be none, generated, default, every or fused, got {only}"),
     };
-    let (t, n, _, _) = framework(&plan(stop, log), log);
+    let (t, n, _, _) = framework(&plan(stop, log), log, false);
     println!(
         "framework ({only}): {:.3} s wall, {:.3} s CPU, {:.3} s CPU in other threads, {n} messages",
         t.wall, t.cpu, t.other

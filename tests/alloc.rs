@@ -1,6 +1,7 @@
 //! No heap allocation in the simulation step: the paper loop is compiled and started,
 //! then every allocation is counted over 20 480 steps, without a log, into memory, and
-//! into MCAP at the diagram's rate and at every step. The count must be exactly zero.
+//! into MCAP at the diagram's rate and at every step, and through the generated kernel.
+//! The count must be exactly zero.
 //!
 //! A test binary of its own (`[[test]] alloc`): a `#[global_allocator]` applies to the
 //! whole binary. The allocator counts only on the thread that asked for it, through a
@@ -13,11 +14,18 @@ use std::cell::Cell;
 
 use ferrolink::graph::mcap_log::{McapRecorder, RunInfo};
 use ferrolink::graph::recorder::{MemoryRecorder, NullRecorder, Recorder};
+use ferrolink::graph::sim::Kernel;
 use ferrolink::graph::{Plan, RunOptions, Simulator, Status};
 
 #[path = "paper_plan.rs"]
 mod paper_plan;
 use paper_plan::paper_plan;
+
+/// The generated kernel of the paper diagram (`tests/kernels.rs` checks it is current).
+#[allow(dead_code)]
+mod kernel {
+    include!("kernels/paper_lissajous.rs");
+}
 
 /// The system allocator, counting calls on threads whose flag is set.
 struct Counting;
@@ -77,7 +85,11 @@ fn plan(every_step: bool) -> Plan {
 /// Runs `plan` into `rec` and returns the allocations and frees counted on this thread
 /// between steps `WARM_UP` and `WARM_UP + COUNTED`.
 fn count_in_steps(plan: &Plan, rec: &mut dyn Recorder) -> (u64, u64) {
-    let mut sim = Simulator::new(plan);
+    count_with(Simulator::new(plan), rec)
+}
+
+/// As [`count_in_steps`], for a simulator with any kernel.
+fn count_with<K: Kernel>(mut sim: Simulator<'_, K>, rec: &mut dyn Recorder) -> (u64, u64) {
     let (start, end) = (WARM_UP, WARM_UP + COUNTED);
     let mut window = (false, false);
     let mut progress = |k: u64, _stop: u64| {
@@ -128,6 +140,14 @@ fn the_counter_sees_allocations_on_this_thread() {
 fn no_allocation_per_step_without_a_log() {
     let plan = plan(false);
     assert_none("NullRecorder", count_in_steps(&plan, &mut NullRecorder));
+}
+
+#[test]
+fn no_allocation_per_step_with_the_generated_kernel() {
+    let plan = plan(false);
+    let k = kernel::PaperLissajous::new(&plan).unwrap_or_else(|e| panic!("{e}"));
+    let sim = Simulator::with_kernel(&plan, k);
+    assert_none("generated kernel", count_with(sim, &mut NullRecorder));
 }
 
 #[test]

@@ -7,6 +7,7 @@ mod flight;
 mod fused_matches;
 mod fused_paper;
 mod invalid_cases;
+mod kernels;
 mod mcap_log;
 mod paper_loop;
 mod rewiring;

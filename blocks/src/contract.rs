@@ -449,9 +449,18 @@ fn wrong_length(got: usize, want: usize) -> ! {
 /// Implementations must be deterministic pure functions of their arguments: the
 /// simulator may call [`Block::outputs`] more than once per instant (solver stages, and
 /// to resolve port-level orderings), and relies on getting the same answer.
-pub trait Block: Send + Sync {
+///
+/// `Any` lets a generated kernel (`ferrolink codegen`) recover a block's concrete type
+/// and call it statically.
+pub trait Block: std::any::Any + Send + Sync {
     /// The declaration: ports, states, sample time, feedthrough.
     fn spec(&self) -> &BlockSpec;
+
+    /// The Rust path of the block's type, as generated code names it. Do not override:
+    /// the default is the compiler's own name of the type.
+    fn rust_type(&self) -> &'static str {
+        std::any::type_name::<Self>()
+    }
 
     /// Writes the initial continuous and discrete state. Default: all zeros (the buffers
     /// arrive zeroed).

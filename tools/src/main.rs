@@ -4,6 +4,7 @@
 
 mod cmd_blocks;
 mod cmd_check;
+mod cmd_codegen;
 mod cmd_export;
 mod cmd_graph;
 mod cmd_inspect;
@@ -109,6 +110,19 @@ enum Command {
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
     },
+    /// Print the Rust source of the diagram's evaluation kernel: every block call static,
+    /// every buffer index a constant. Build it into your program with `include!` and
+    /// `Simulator::with_kernel`; it gives the interpreter's results bit for bit.
+    Codegen {
+        /// The diagram file.
+        file: PathBuf,
+        /// The kernel's type name (default: the file stem in UpperCamelCase).
+        #[arg(long)]
+        name: Option<String>,
+        /// Overrides, as for `run` (only structural ones change the kernel).
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+    },
     /// List the block kinds, or document one.
     Blocks {
         /// A kind to document in full.
@@ -183,6 +197,7 @@ fn main() -> ExitCode {
             verbose,
         } => cmd_check::check(&files, &set, verbose),
         Command::Graph { file, format, set } => cmd_graph::graph(&file, format, &set),
+        Command::Codegen { file, name, set } => cmd_codegen::codegen(&file, name.as_deref(), &set),
         Command::Blocks { kind } => cmd_blocks::blocks(kind.as_deref()),
         Command::Test { cases } => cmd_test::test(&cases),
         Command::Sweep {

@@ -363,3 +363,28 @@ fn run_prints_the_summary_without_a_log_and_report_rejects_bad_logs() {
         assert!(text(&r).contains(says), "{log}: {}", text(&r));
     }
 }
+
+#[test]
+fn codegen_prints_the_committed_kernel_and_refuses_a_bad_name() {
+    let out = ferrolink(&["codegen", "diagrams/paper_lissajous.yaml"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out));
+    let committed = std::fs::read(root().join("tests/kernels/paper_lissajous.rs")).unwrap();
+    assert!(
+        out.stdout == committed,
+        "`ferrolink codegen diagrams/paper_lissajous.yaml` differs from tests/kernels/paper_lissajous.rs"
+    );
+    let bad = ferrolink(&[
+        "codegen",
+        "diagrams/demo_servo.yaml",
+        "--name",
+        "not-a-type",
+    ]);
+    assert_eq!(bad.status.code(), Some(2), "{}", text(&bad));
+    assert!(
+        text(&bad).contains("expected a Rust type name"),
+        "{}",
+        text(&bad)
+    );
+    let missing = ferrolink(&["codegen", "diagrams/no_such.yaml"]);
+    assert_eq!(missing.status.code(), Some(2), "{}", text(&missing));
+}

@@ -50,5 +50,6 @@ impl Block for Subsystem {
     fn spec(&self) -> &BlockSpec {
         &self.spec
     }
+    #[inline]
     fn outputs(&self, _: &Context, _: &State, _: &Inputs, _: &mut Outputs) {}
 }

@@ -25,20 +25,24 @@
 //! reach no derivative; the first RK4 stage reuses the major step's evaluation. None
 //! of this changes a bit of the result (a test runs the naive schedule beside it).
 
+pub mod codegen;
 mod exec;
+pub mod kernel;
 pub mod solver;
 
 use std::ops::Not;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use ferrolink_blocks::{Context, Inputs, Outputs, State};
+use ferrolink_blocks::{Context, Inputs, State};
 
 use crate::passes::plan::Plan;
 use crate::passes::rates::Rate;
 use crate::recorder::Recorder;
 use crate::spec::SolverKind;
-use exec::{Eval, Exec, Fetch};
+use exec::Exec;
+use kernel::fetch;
+pub use kernel::{Frame, Interpreted, Kernel, KernelError};
 use solver::{Adaptive, Workspace};
 
 /// Why a run stopped early.
@@ -154,9 +158,14 @@ struct Buffers {
 }
 
 /// A plan being simulated: all buffers, allocated once.
-pub struct Simulator<'p> {
+///
+/// `K` evaluates the blocks: [`Interpreted`] for any plan, or a kernel generated for the
+/// plan's structure by `ferrolink codegen` ([`Simulator::with_kernel`]).
+pub struct Simulator<'p, K: Kernel = Interpreted<'p>> {
     plan: &'p Plan,
+    /// The resolved schedule, for discrete updates and event times.
     exec: Exec<'p>,
+    kernel: K,
     buf: Buffers,
     xc: Vec<f64>,
     ws: Workspace,
@@ -166,18 +175,23 @@ pub struct Simulator<'p> {
 }
 
 impl<'p> Simulator<'p> {
-    /// Allocates every buffer and writes the initial states.
+    /// Allocates every buffer and writes the initial states; evaluates through `dyn Block`.
     pub fn new(plan: &'p Plan) -> Self {
-        Self::with_exec(plan, Exec::new(plan))
+        Self::with_kernel(plan, Interpreted::new(plan))
     }
 
-    /// A simulator on the unanalysed schedule (see [`Exec::naive`]).
+    /// A simulator on the unanalysed schedule (see `Exec::naive`).
     #[cfg(test)]
     fn naive(plan: &'p Plan) -> Self {
-        Self::with_exec(plan, Exec::naive(plan))
+        Self::with_kernel(plan, Interpreted::naive(plan))
     }
+}
 
-    fn with_exec(plan: &'p Plan, exec: Exec<'p>) -> Self {
+impl<'p, K: Kernel> Simulator<'p, K> {
+    /// Allocates every buffer and writes the initial states; `kernel` evaluates the
+    /// blocks (a generated kernel, built for `plan`).
+    pub fn with_kernel(plan: &'p Plan, kernel: K) -> Self {
+        let exec = Exec::new(plan);
         let mut xc = vec![0.0; plan.n_xc];
         let mut xd = vec![0.0; plan.n_xd];
         for b in &plan.blocks {
@@ -190,6 +204,7 @@ impl<'p> Simulator<'p> {
         Simulator {
             plan,
             exec,
+            kernel,
             buf: Buffers {
                 signals: vec![0.0; plan.n_signals],
                 inputs: vec![0.0; plan.n_inputs],
@@ -305,7 +320,9 @@ impl<'p> Simulator<'p> {
         let k = self.step;
         let t = k as f64 * plan.sim.dt;
         {
-            let Simulator { exec, buf, xc, .. } = self;
+            let Simulator {
+                kernel, buf, xc, ..
+            } = self;
             let Buffers {
                 signals,
                 inputs,
@@ -314,29 +331,13 @@ impl<'p> Simulator<'p> {
                 current,
                 ..
             } = buf;
-            let mut p = Parts {
+            let mut f = Frame {
                 signals,
                 inputs,
                 xd,
                 current,
             };
-            let mut cx = Context {
-                t,
-                step: k,
-                hit: 0,
-                key: 0,
-            };
-            for ev in &exec.major {
-                let hit = match ev.rate {
-                    Rate::Continuous => 0,
-                    r => match r.hit(k).or(if k == 0 { Some(0) } else { None }) {
-                        Some(h) => h,
-                        None => continue,
-                    },
-                };
-                (cx.hit, cx.key) = (hit, ev.key);
-                evaluate(&exec.fetches, ev, &cx, xc, &mut p, dx_major);
-            }
+            kernel.major(k, t, xc, &mut f, dx_major);
         }
         self.check_outputs(t)?;
         if self.log_periods.iter().any(|&e| k % e == 0) {
@@ -422,7 +423,7 @@ impl<'p> Simulator<'p> {
         let dt = plan.sim.dt;
         let (t0, t1) = (k as f64 * dt, next as f64 * dt);
         let Simulator {
-            exec,
+            kernel,
             buf,
             xc,
             ws,
@@ -431,45 +432,29 @@ impl<'p> Simulator<'p> {
         } = self;
         let mut first = true;
         let mut f = |t: f64, x: &[f64], dx: &mut [f64]| {
+            let Buffers {
+                signals,
+                inputs,
+                xd,
+                dx_major,
+                current,
+                ..
+            } = &mut *buf;
+            let mut f = Frame {
+                signals,
+                inputs,
+                xd,
+                current,
+            };
             if first && t == t0 {
                 // The first evaluation is at (t_k, x_k), where the major step already
                 // computed every output, and the derivatives it could.
-                dx.copy_from_slice(&buf.dx_major);
+                dx.copy_from_slice(dx_major);
             } else {
-                let mut p = buf_parts(buf);
-                let mut cx = Context {
-                    t,
-                    step: k,
-                    hit: 0,
-                    key: 0,
-                };
-                for ev in &exec.stage {
-                    cx.key = ev.key;
-                    evaluate(&exec.fetches, ev, &cx, x, &mut p, dx);
-                }
+                kernel.stage(k, t, x, &mut f, dx);
             }
             first = false;
-            for late in &exec.late {
-                fetch(
-                    &exec.fetches[late.fetch.range()],
-                    &buf.signals,
-                    &mut buf.inputs,
-                );
-                buf.current = late.slot;
-                let st = State {
-                    xc: &x[late.xc.range()],
-                    xd: &buf.xd[late.xd.range()],
-                };
-                let u = Inputs::new(&buf.inputs[late.inputs.range()], late.in_offsets);
-                let cx = Context {
-                    t,
-                    step: k,
-                    hit: 0,
-                    key: late.key,
-                };
-                late.block
-                    .derivatives(&cx, &st, &u, &mut dx[late.xc.range()]);
-            }
+            kernel.late(k, t, x, &mut f, dx);
         };
         match plan.sim.solver {
             SolverKind::Rk4 => solver::rk4(&mut f, t0, dt, xc, ws),
@@ -526,51 +511,6 @@ impl<'p> Simulator<'p> {
 #[inline]
 fn all_finite(v: &[f64]) -> bool {
     !v.iter().fold(false, |bad, x| bad | !x.is_finite())
-}
-
-/// The buffers one evaluation touches, borrowed apart.
-struct Parts<'a> {
-    signals: &'a mut [f64],
-    inputs: &'a mut [f64],
-    xd: &'a [f64],
-    current: &'a mut usize,
-}
-
-#[inline(always)]
-fn buf_parts(buf: &mut Buffers) -> Parts<'_> {
-    Parts {
-        signals: &mut buf.signals,
-        inputs: &mut buf.inputs,
-        xd: &buf.xd,
-        current: &mut buf.current,
-    }
-}
-
-/// Copies input elements from the signal buffer.
-#[inline(always)]
-fn fetch(list: &[Fetch], signals: &[f64], inputs: &mut [f64]) {
-    for f in list {
-        inputs[f.dst as usize] = signals[f.src as usize];
-    }
-}
-
-/// One evaluation: its fetches, then the block's outputs (and derivative into `dx`).
-#[inline(always)]
-fn evaluate(fetches: &[Fetch], ev: &Eval, cx: &Context, xc: &[f64], p: &mut Parts, dx: &mut [f64]) {
-    fetch(&fetches[ev.fetch.range()], p.signals, p.inputs);
-    *p.current = ev.slot;
-    let x = State {
-        xc: &xc[ev.xc.range()],
-        xd: &p.xd[ev.xd.range()],
-    };
-    let u = Inputs::new(&p.inputs[ev.inputs.range()], ev.in_offsets);
-    let mut y = Outputs::new(&mut p.signals[ev.outputs.range()], ev.out_offsets);
-    if ev.derivatives {
-        ev.block
-            .outputs_and_derivatives(cx, &x, &u, &mut y, &mut dx[ev.xc.range()]);
-    } else {
-        ev.block.outputs(cx, &x, &u, &mut y);
-    }
 }
 
 #[cfg(test)]

@@ -44,7 +44,9 @@ pub fn rk4(
 ) {
     let n = x.len();
     let [k1, k2, k3, k4, ..] = &mut ws.k;
-    let tmp = &mut ws.tmp;
+    // Every vector cut to `n`: the loops below then carry no bounds checks and vectorise.
+    let (k1, k2, k3, k4) = (&mut k1[..n], &mut k2[..n], &mut k3[..n], &mut k4[..n]);
+    let tmp = &mut ws.tmp[..n];
     f(t, x, k1);
     for i in 0..n {
         tmp[i] = x[i] + 0.5 * h * k1[i];

@@ -77,6 +77,7 @@ impl Block for UnitDelay {
         xd.copy_from_slice(&self.x0);
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, _u: &Inputs, y: &mut Outputs) {
         y.port(0).copy_from_slice(x.xd);
     }

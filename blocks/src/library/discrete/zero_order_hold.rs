@@ -65,6 +65,7 @@ impl Block for ZeroOrderHold {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
         y.port(0).copy_from_slice(u.port(0));
     }

@@ -77,6 +77,7 @@ impl Block for BandLimitedNoise {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, cx: &Context, _x: &State, _u: &Inputs, y: &mut Outputs) {
         for (i, d) in y.port(0).iter_mut().enumerate() {
             *d = self.sigma * rng::normal(cx.key, cx.hit, i as u64);

@@ -98,6 +98,7 @@ impl Block for ChirpDisturbance {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, cx: &Context, _x: &State, _u: &Inputs, y: &mut Outputs) {
         let t = cx.t;
         let d = if self.literal_ramp {

@@ -81,6 +81,7 @@ impl Block for GaussianDisturbance {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, cx: &Context, _x: &State, _u: &Inputs, y: &mut Outputs) {
         for (i, d) in y.port(0).iter_mut().enumerate() {
             *d = self.mean + self.sigma * rng::normal(cx.key, cx.hit, i as u64);

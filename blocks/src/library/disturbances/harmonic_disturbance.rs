@@ -97,11 +97,13 @@ impl Block for HarmonicDisturbance {
         xc.copy_from_slice(&self.xi0);
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, _u: &Inputs, y: &mut Outputs) {
         let d = self.pi[0] * x.xc[0] + self.pi[1] * x.xc[1];
         y.port(0).fill(d);
     }
 
+    #[inline]
     fn derivatives(&self, _cx: &Context, x: &State, _u: &Inputs, dx: &mut [f64]) {
         // Φ·Ξ/κ with Φ = [0 ω; −ω 0].
         dx[0] = self.rate * x.xc[1];

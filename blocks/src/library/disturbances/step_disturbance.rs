@@ -71,6 +71,7 @@ impl Block for StepDisturbance {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, cx: &Context, _x: &State, _u: &Inputs, y: &mut Outputs) {
         let d = if cx.t > self.t_y { self.kappa } else { 0.0 };
         y.port(0).fill(d);

@@ -86,6 +86,7 @@ impl Block for UniformDisturbance {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, cx: &Context, _x: &State, _u: &Inputs, y: &mut Outputs) {
         for (i, d) in y.port(0).iter_mut().enumerate() {
             *d = self.minimum + self.span * rng::uniform(cx.key, cx.hit, i as u64);

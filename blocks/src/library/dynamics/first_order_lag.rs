@@ -89,10 +89,12 @@ impl Block for FirstOrderLag {
         xc.copy_from_slice(&self.x0);
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, _u: &Inputs, y: &mut Outputs) {
         y.port(0).copy_from_slice(x.xc);
     }
 
+    #[inline]
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
         for ((d, x), u) in dx.iter_mut().zip(x.xc).zip(u.port(0)) {
             *d = (self.gain * u - x) * self.inv_tau;

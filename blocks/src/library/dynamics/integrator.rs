@@ -76,10 +76,12 @@ impl Block for Integrator {
         xc.copy_from_slice(&self.x0);
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, _u: &Inputs, y: &mut Outputs) {
         y.port(0).copy_from_slice(x.xc);
     }
 
+    #[inline]
     fn derivatives(&self, _cx: &Context, _x: &State, u: &Inputs, dx: &mut [f64]) {
         dx.copy_from_slice(u.port(0));
     }

@@ -148,6 +148,7 @@ impl Block for Pid {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
         let e = u.port(0);
         for (i, out) in y.port(0).iter_mut().enumerate() {
@@ -155,6 +156,7 @@ impl Block for Pid {
         }
     }
 
+    #[inline]
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
         let e = u.port(0);
         let n = self.n;

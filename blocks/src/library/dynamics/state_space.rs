@@ -157,6 +157,7 @@ impl Block for StateSpace {
         xc.copy_from_slice(&self.x0);
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
         let u = u.port(0);
         for (i, yi) in y.port(0).iter_mut().enumerate() {
@@ -177,6 +178,7 @@ impl Block for StateSpace {
         }
     }
 
+    #[inline]
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
         let u = u.port(0);
         for (i, d) in dx.iter_mut().enumerate() {

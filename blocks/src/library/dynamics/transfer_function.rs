@@ -125,6 +125,7 @@ impl Block for TransferFunction {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
         let mut s: f64 = self.c.iter().zip(x.xc).map(|(c, x)| c * x).sum();
         // Without feedthrough u may be stale: do not read it at all.
@@ -134,6 +135,7 @@ impl Block for TransferFunction {
         y.set(0, s);
     }
 
+    #[inline]
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
         let n = dx.len();
         if n == 0 {

@@ -75,6 +75,7 @@ impl Block for DeadZone {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
         let (start, end) = (self.start, self.end);
         y.port(0).iter_mut().zip(u.port(0)).for_each(|(y, &u)| {

@@ -87,6 +87,7 @@ impl Block for Gain {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
         let u = u.port(0);
         let y = y.port(0);

@@ -94,6 +94,7 @@ impl Block for Saturation {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
         // Validated: lower <= upper, neither NaN, so `clamp` cannot panic.
         let (lo, hi) = (self.lower, self.upper);

@@ -74,6 +74,7 @@ impl Block for Sign {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
         y.port(0)
             .iter_mut()

@@ -89,6 +89,7 @@ impl Block for Sum {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
         let y = y.port(0);
         y.fill(0.0);

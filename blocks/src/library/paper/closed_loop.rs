@@ -33,10 +33,12 @@ impl Block for Axis {
     fn initial_state(&self, xc: &mut [f64], _xd: &mut [f64]) {
         xc.copy_from_slice(&self.x0);
     }
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, _u: &Inputs, y: &mut Outputs) {
         y.set(0, x.xc[0]);
         y.set(1, x.xc[1]);
     }
+    #[inline]
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
         dx[0] = x.xc[1];
         dx[1] = self.c * u.scalar(0) + u.scalar(1);

@@ -131,15 +131,18 @@ impl Block for CommandedFilter {
         xc.copy_from_slice(&self.x0);
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
         states_and_rates(x.xc, y, |z| self.rhs(z, u.array::<1>()[0]));
     }
 
+    #[inline]
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
         *fixed_mut(dx) = self.rhs(fixed(x.xc), u.array::<1>()[0]);
     }
 
     // The right-hand side is both the outputs z1_dot, z2_dot and the derivative.
+    #[inline]
     fn outputs_and_derivatives(
         &self,
         _cx: &Context,

@@ -107,12 +107,14 @@ impl Block for DisturbanceObserver {
         xc[0] = self.z0;
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
         // f and U have no feedthrough: do not read them here.
         let x2 = u.array::<3>()[0];
         y.array::<1>()[0] = fixed::<1>(x.xc)[0] + self.mu * x2;
     }
 
+    #[inline]
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
         let [x2, f, uu] = *u.array();
         let [z] = *fixed(x.xc);

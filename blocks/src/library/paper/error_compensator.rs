@@ -115,15 +115,18 @@ impl Block for ErrorCompensator {
         xc.copy_from_slice(&self.x0);
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
         states_and_rates(x.xc, y, |xi| self.rates(xi, u.array()));
     }
 
+    #[inline]
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
         *fixed_mut(dx) = self.rates(fixed(x.xc), u.array());
     }
 
     // The rates are both the outputs xi1_dot, xi2_dot and the derivative.
+    #[inline]
     fn outputs_and_derivatives(
         &self,
         _cx: &Context,

@@ -125,10 +125,12 @@ impl Block for HighGainObserver {
         xc.copy_from_slice(&self.x0);
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, _u: &Inputs, y: &mut Outputs) {
         *y.array::<2>() = *fixed(x.xc);
     }
 
+    #[inline]
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
         let [y, f_hat, uu] = *u.array();
         let [x1, x2] = *fixed(x.xc);

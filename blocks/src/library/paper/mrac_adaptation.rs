@@ -161,10 +161,12 @@ impl Block for MracAdaptation {
         xc.copy_from_slice(&self.x0);
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, _u: &Inputs, y: &mut Outputs) {
         *y.array::<4>() = *fixed(x.xc);
     }
 
+    #[inline]
     fn derivatives(&self, _cx: &Context, _x: &State, u: &Inputs, dx: &mut [f64]) {
         let [x1, x2, xm1, xm2, r, u_bar] = *u.array();
         let (e1, e2) = (x1 - xm1, x2 - xm2);

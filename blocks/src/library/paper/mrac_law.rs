@@ -114,6 +114,7 @@ impl Block for MracLaw {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
         let [x1, x2, r, u_bar, f, k1h, k2h, krh, kvh] = *u.array();
         let v = k1h * x1 + k2h * x2 + krh * r - kvh * u_bar;

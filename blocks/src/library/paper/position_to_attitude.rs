@@ -127,6 +127,7 @@ impl Block for PositionToAttitude {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
         // Three or four scalar ports (`psi_input`).
         let all = u.all();

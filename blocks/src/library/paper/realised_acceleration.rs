@@ -88,6 +88,7 @@ impl Block for RealisedAcceleration {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
         // thrust, then att = [φ, θ, ψ]
         let [thrust, phi, theta, psi] = *u.array();

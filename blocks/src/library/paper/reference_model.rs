@@ -104,10 +104,12 @@ impl Block for ReferenceModel {
         xc.copy_from_slice(&self.x0);
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, _u: &Inputs, y: &mut Outputs) {
         *y.array::<2>() = *fixed(x.xc);
     }
 
+    #[inline]
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
         let r = u.array::<1>()[0];
         let [xm1, xm2] = *fixed(x.xc);

@@ -220,6 +220,7 @@ impl Block for SlidingMode {
         xc.copy_from_slice(&self.x0);
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
         let u = u.array();
         let [l_hat, ks_hat] = *fixed(x.xc);
@@ -227,11 +228,13 @@ impl Block for SlidingMode {
         *y.array() = [self.u_bar(u, s, l_hat, ks_hat), s, l_hat, ks_hat];
     }
 
+    #[inline]
     fn derivatives(&self, _cx: &Context, _x: &State, u: &Inputs, dx: &mut [f64]) {
         *fixed_mut(dx) = self.gain_rates(self.surface(u.array()));
     }
 
     // S feeds both the outputs and the gain laws.
+    #[inline]
     fn outputs_and_derivatives(
         &self,
         _cx: &Context,

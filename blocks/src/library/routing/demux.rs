@@ -69,6 +69,7 @@ impl Block for Demux {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
         // The outputs are stored concatenated in port order: exactly u.
         y.all().copy_from_slice(u.port(0));

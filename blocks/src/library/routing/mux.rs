@@ -70,6 +70,7 @@ impl Block for Mux {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
         // The inputs are stored concatenated in port order: exactly y.
         y.port(0).copy_from_slice(u.all());

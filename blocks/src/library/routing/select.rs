@@ -83,6 +83,7 @@ impl Block for Select {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
         let u = u.port(0);
         y.port(0)

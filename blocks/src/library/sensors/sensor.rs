@@ -210,6 +210,7 @@ impl Block for Sensor {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
         match self.mode(cx.t) {
             Mode::Good => self.good(cx, u.port(0), y.port(0)),

@@ -51,6 +51,7 @@ impl Block for Clock {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, cx: &Context, _x: &State, _u: &Inputs, y: &mut Outputs) {
         y.set(0, cx.t);
     }

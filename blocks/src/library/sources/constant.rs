@@ -68,6 +68,7 @@ impl Block for Constant {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, _x: &State, _u: &Inputs, y: &mut Outputs) {
         y.port(0).copy_from_slice(&self.value);
     }

@@ -73,6 +73,7 @@ impl Block for Ramp {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, cx: &Context, _x: &State, _u: &Inputs, y: &mut Outputs) {
         let v = self.initial + self.slope * (cx.t - self.start).max(0.0);
         y.port(0).fill(v);

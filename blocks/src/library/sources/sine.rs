@@ -79,6 +79,7 @@ impl Block for Sine {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, cx: &Context, _x: &State, _u: &Inputs, y: &mut Outputs) {
         let v = self.bias + self.amplitude * (self.omega * cx.t + self.phase).sin();
         y.port(0).fill(v);

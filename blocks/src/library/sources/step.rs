@@ -76,6 +76,7 @@ impl Block for Step {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, cx: &Context, _x: &State, _u: &Inputs, y: &mut Outputs) {
         let v = if cx.t < self.time {
             self.before

@@ -86,6 +86,7 @@ impl Block for FigureEight {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, cx: &Context, _x: &State, _u: &Inputs, y: &mut Outputs) {
         let w = self.omega;
         let (s1, c1) = (w * cx.t).sin_cos();

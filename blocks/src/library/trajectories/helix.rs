@@ -89,6 +89,7 @@ impl Block for Helix {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, cx: &Context, _x: &State, _u: &Inputs, y: &mut Outputs) {
         let t = cx.t;
         let (rd, w) = (self.radius_rate, self.omega);

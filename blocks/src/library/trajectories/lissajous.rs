@@ -90,6 +90,7 @@ impl Block for Lissajous {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, cx: &Context, _x: &State, _u: &Inputs, y: &mut Outputs) {
         let mut pos = [0.0; 3];
         let mut vel = [0.0; 3];

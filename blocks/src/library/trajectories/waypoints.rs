@@ -112,6 +112,7 @@ impl Block for Waypoints {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, cx: &Context, _x: &State, _u: &Inputs, y: &mut Outputs) {
         let t = cx.t;
         let last = self.times.len() - 1;

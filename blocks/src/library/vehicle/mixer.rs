@@ -118,6 +118,7 @@ impl Block for Mixer {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
         let w2 = self.squares(u.array());
         let mut saturated = false;

@@ -155,6 +155,7 @@ impl Block for Quadrotor {
         xc.copy_from_slice(&self.x0);
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
         let s = fixed::<12>(x.xc);
         // Ports: omega (4), d (6); outputs pos, att, vel, rates (3 each), x (12), u (4).
@@ -168,6 +169,7 @@ impl Block for Quadrotor {
         y[24..28].copy_from_slice(&eq4(self.b, self.d, self.l, omega));
     }
 
+    #[inline]
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
         let s = fixed::<12>(x.xc);
         let u = u.array::<10>();

@@ -240,6 +240,7 @@ impl Block for QuadrotorRigidBody {
         xc.copy_from_slice(&self.xc0);
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, x: &State, _u: &Inputs, y: &mut Outputs) {
         let s = x.xc;
         let xp = self.paper_state(s);
@@ -253,6 +254,7 @@ impl Block for QuadrotorRigidBody {
         y.port(6).copy_from_slice(&s[12..16]);
     }
 
+    #[inline]
     fn derivatives(&self, _cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
         let s = x.xc;
         let cmd = u.port(0);

@@ -93,6 +93,7 @@ impl Block for RotorForces {
         &self.spec
     }
 
+    #[inline]
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
         let omega = u.port(0);
         for (t, w) in y.port(0).iter_mut().zip(omega) {

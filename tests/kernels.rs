@@ -1,0 +1,141 @@
+//! Generated kernels (`ferrolink codegen`): the committed ones are what the generator
+//! gives today, and a run through a generated kernel is the interpreter's run, bit for
+//! bit, at every step, including with parameters, seed and stop time changed by
+//! `--set`. A diagram of another structure is refused with an error naming the fix.
+
+use ferrolink::graph::recorder::MemoryRecorder;
+use ferrolink::graph::sim::codegen;
+use ferrolink::graph::sim::{Interpreted, Kernel, KernelError};
+use ferrolink::graph::{Plan, RunOptions, Simulator, Status};
+
+use crate::common::{plan_file, root};
+
+#[allow(dead_code)]
+mod paper_lissajous {
+    include!("kernels/paper_lissajous.rs");
+}
+
+#[allow(dead_code)]
+mod paper_sensor_dropout {
+    include!("kernels/paper_sensor_dropout.rs");
+}
+
+/// (diagram, kernel type name, committed file).
+const KERNELS: [(&str, &str, &str); 2] = [
+    (
+        "diagrams/paper_lissajous.yaml",
+        "PaperLissajous",
+        "tests/kernels/paper_lissajous.rs",
+    ),
+    (
+        "diagrams/paper_sensor_dropout.yaml",
+        "PaperSensorDropout",
+        "tests/kernels/paper_sensor_dropout.rs",
+    ),
+];
+
+#[test]
+fn the_committed_kernels_are_what_codegen_generates() {
+    for (diagram, name, file) in KERNELS {
+        let plan = plan_file(&root().join(diagram), &[]);
+        let want = codegen::generate(&plan, name, diagram);
+        let got = std::fs::read_to_string(root().join(file)).expect("committed kernel");
+        assert!(
+            got == want,
+            "{file} is stale: regenerate it with `cargo run -p ferrolink-tools -- codegen {diagram} > {file}`"
+        );
+    }
+}
+
+/// Runs `plan` through `kernel`, recording every signal at every step.
+fn run_with<K: Kernel>(
+    plan: &Plan,
+    kernel: K,
+) -> (ferrolink::graph::Outcome, MemoryRecorder, Vec<f64>) {
+    let mut rec = MemoryRecorder::new(1);
+    let mut sim = Simulator::with_kernel(plan, kernel);
+    let out = sim.run(&mut rec, RunOptions::default());
+    let x = sim.continuous_state().to_vec();
+    (out, rec, x)
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+/// The generated run against the interpreted one: outcome, every recorded signal at
+/// every step, and the final continuous state.
+fn assert_same<K: Kernel>(plan: &Plan, kernel: K, what: &str) {
+    let (o1, r1, x1) = run_with(plan, Interpreted::new(plan));
+    let (o2, r2, x2) = run_with(plan, kernel);
+    assert_eq!(o1.status, Status::Completed, "{what}: {:?}", o1.status);
+    assert_eq!(o1, o2, "{what}");
+    assert!(
+        r1.data.len() > 100_000,
+        "{what}: recorded {}",
+        r1.data.len()
+    );
+    assert_eq!(r1.data.len(), r2.data.len(), "{what}");
+    if let Some(i) = (0..r1.data.len()).find(|&i| r1.data[i].to_bits() != r2.data[i].to_bits()) {
+        let (step, sig) = (i / plan.n_signals, i % plan.n_signals);
+        panic!(
+            "{what}: signal {sig} differs at step {step}: interpreted {} generated {}",
+            r1.data[i], r2.data[i]
+        );
+    }
+    assert_eq!(bits(&x1), bits(&x2), "{what}: final state");
+}
+
+#[test]
+fn the_generated_paper_kernel_gives_the_interpreters_bits() {
+    let plan = plan_file(&root().join(KERNELS[0].0), &["sim.stop=5"]);
+    let k = paper_lissajous::PaperLissajous::new(&plan).unwrap_or_else(|e| panic!("{e}"));
+    assert_same(&plan, k, "paper_lissajous");
+}
+
+#[test]
+fn one_kernel_serves_every_parameter_and_seed_of_its_structure() {
+    // Plant and controller parameters, the seed and dt change values, periods and keys
+    // the kernel reads from the plan, not its structure.
+    let set = [
+        "sim.stop=3",
+        "sim.seed=7",
+        "sim.dt=0.002",
+        "quad.mass=2.3",
+        "y.eta=40",
+        "d_roll.period=0.5",
+    ];
+    let plan = plan_file(&root().join(KERNELS[0].0), &set);
+    let k = paper_lissajous::PaperLissajous::new(&plan).unwrap_or_else(|e| panic!("{e}"));
+    assert_same(&plan, k, "paper_lissajous with --set");
+}
+
+#[test]
+fn the_generated_kernel_with_discrete_states_gives_the_interpreters_bits() {
+    // Sample-and-hold sensors (discrete states, updates at 1 kHz and their dropouts),
+    // with the adaptive solver landing on every sample hit.
+    let set = ["sim.stop=2", "sim.dt=0.0005", "sim.solver=dp45"];
+    let plan = plan_file(&root().join(KERNELS[1].0), &set);
+    assert!(plan.n_xd > 0);
+    let k = paper_sensor_dropout::PaperSensorDropout::new(&plan).unwrap_or_else(|e| panic!("{e}"));
+    assert_same(&plan, k, "paper_sensor_dropout");
+}
+
+#[test]
+fn a_kernel_refuses_a_diagram_of_another_structure() {
+    let other = plan_file(&root().join("diagrams/paper_helix.yaml"), &["sim.stop=1"]);
+    let err = match paper_lissajous::PaperLissajous::new(&other) {
+        Err(e) => e,
+        Ok(_) => panic!("the Lissajous kernel accepted the helix diagram"),
+    };
+    assert!(matches!(err, KernelError::Layout { .. }), "{err:?}");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("PaperLissajous") && msg.contains("ferrolink codegen"),
+        "{msg}"
+    );
+    // The sensor-dropout diagram has two more blocks.
+    assert!(
+        paper_lissajous::PaperLissajous::new(&plan_file(&root().join(KERNELS[1].0), &[])).is_err()
+    );
+}
