@@ -21,7 +21,7 @@ mod paper_plan;
 /// The kernel `ferrolink codegen diagrams/paper_lissajous.yaml` generates (committed;
 /// `tests/kernels.rs` checks it is current).
 mod kernel {
-    include!("../tests/kernels/paper_lissajous.rs");
+    include!("../tools/src/kernels/paper_lissajous.rs");
 }
 
 use std::hint::black_box;

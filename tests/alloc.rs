@@ -24,7 +24,7 @@ use paper_plan::paper_plan;
 /// The generated kernel of the paper diagram (`tests/kernels.rs` checks it is current).
 #[allow(dead_code)]
 mod kernel {
-    include!("kernels/paper_lissajous.rs");
+    include!("../tools/src/kernels/paper_lissajous.rs");
 }
 
 /// The system allocator, counting calls on threads whose flag is set.

@@ -10,27 +10,52 @@ use ferrolink::graph::{Plan, RunOptions, Simulator, Status};
 
 use crate::common::{plan_file, root};
 
-#[allow(dead_code)]
-mod paper_lissajous {
-    include!("kernels/paper_lissajous.rs");
+/// A committed kernel as a module (`LAYOUT` is for users of the file; unused here).
+macro_rules! kernel {
+    ($module:ident, $file:literal) => {
+        #[allow(dead_code)]
+        mod $module {
+            include!($file);
+        }
+    };
 }
 
-#[allow(dead_code)]
-mod paper_sensor_dropout {
-    include!("kernels/paper_sensor_dropout.rs");
-}
+kernel!(paper_lissajous, "../tools/src/kernels/paper_lissajous.rs");
+kernel!(paper_helix, "../tools/src/kernels/paper_helix.rs");
+kernel!(
+    baseline_lissajous,
+    "../tools/src/kernels/baseline_lissajous.rs"
+);
+kernel!(baseline_helix, "../tools/src/kernels/baseline_helix.rs");
+kernel!(paper_sensor_dropout, "kernels/paper_sensor_dropout.rs");
 
-/// (diagram, kernel type name, committed file).
-const KERNELS: [(&str, &str, &str); 2] = [
+/// (diagram, kernel type name, committed file): the tool's compiled kernels, and one
+/// with discrete states kept for this test.
+const KERNELS: [(&str, &str, &str); 5] = [
     (
         "diagrams/paper_lissajous.yaml",
         "PaperLissajous",
-        "tests/kernels/paper_lissajous.rs",
+        "tools/src/kernels/paper_lissajous.rs",
     ),
     (
         "diagrams/paper_sensor_dropout.yaml",
         "PaperSensorDropout",
         "tests/kernels/paper_sensor_dropout.rs",
+    ),
+    (
+        "diagrams/paper_helix.yaml",
+        "PaperHelix",
+        "tools/src/kernels/paper_helix.rs",
+    ),
+    (
+        "diagrams/baseline_lissajous.yaml",
+        "BaselineLissajous",
+        "tools/src/kernels/baseline_lissajous.rs",
+    ),
+    (
+        "diagrams/baseline_helix.yaml",
+        "BaselineHelix",
+        "tools/src/kernels/baseline_helix.rs",
     ),
 ];
 
@@ -119,6 +144,34 @@ fn the_generated_kernel_with_discrete_states_gives_the_interpreters_bits() {
     assert!(plan.n_xd > 0);
     let k = paper_sensor_dropout::PaperSensorDropout::new(&plan).unwrap_or_else(|e| panic!("{e}"));
     assert_same(&plan, k, "paper_sensor_dropout");
+}
+
+#[test]
+fn the_helix_and_baseline_kernels_give_the_interpreters_bits() {
+    let plan = |i: usize| plan_file(&root().join(KERNELS[i].0), &["sim.stop=3"]);
+    fn ok<K>(k: Result<K, KernelError>) -> K {
+        k.unwrap_or_else(|e| panic!("{e}"))
+    }
+    let p = plan(2);
+    assert_same(&p, ok(paper_helix::PaperHelix::new(&p)), "paper_helix");
+    let p = plan(3);
+    let k = ok(baseline_lissajous::BaselineLissajous::new(&p));
+    assert_same(&p, k, "baseline_lissajous");
+    let p = plan(4);
+    let k = ok(baseline_helix::BaselineHelix::new(&p));
+    assert_same(&p, k, "baseline_helix");
+}
+
+#[test]
+fn the_perturbed_paper_diagram_has_the_lissajous_structure() {
+    // Its own parameter values on the same blocks and wires: the tool's Lissajous
+    // kernel runs it, and gives the interpreter's bits.
+    let p = plan_file(
+        &root().join("diagrams/paper_perturbed.yaml"),
+        &["sim.stop=3"],
+    );
+    let k = paper_lissajous::PaperLissajous::new(&p).unwrap_or_else(|e| panic!("{e}"));
+    assert_same(&p, k, "paper_perturbed");
 }
 
 #[test]

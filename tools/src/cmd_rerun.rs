@@ -8,7 +8,7 @@ use ferrolink_graph::mcap_log::read::LogReader;
 use ferrolink_graph::mcap_log::run_record::SOURCE_PREFIX;
 use ferrolink_graph::mcap_log::{McapRecorder, RunInfo};
 use ferrolink_graph::passes::parse::Role;
-use ferrolink_graph::{RunOptions, Simulator, Status};
+use ferrolink_graph::{RunOptions, Status};
 
 /// Reruns `path`; writes the new log to `out` (default: a temporary file). Exit 0 when
 /// identical, 1 when it differs or the run fails.
@@ -97,7 +97,7 @@ fn rerun_inner(path: &Path, out: Option<&Path>) -> Result<bool, String> {
             tool: crate::tool_name(),
         };
         let mut rec = McapRecorder::new(&new_path, info);
-        Simulator::new(&plan).run(&mut rec, RunOptions::default())
+        crate::kernels::simulate(&plan, &mut rec, RunOptions::default(), false).outcome
     });
     let outcome = match outcome {
         Ok(o) => o,

@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use ferrolink_graph::mcap_log::{McapRecorder, RunInfo};
 use ferrolink_graph::recorder::{NullRecorder, Recorder, Tee};
-use ferrolink_graph::{RunOptions, Simulator, Status};
+use ferrolink_graph::{RunOptions, Status};
 
 use crate::progress::Progress;
 use crate::report::metrics::Metrics;
@@ -25,6 +25,7 @@ pub fn run(
     stop: Option<f64>,
     out: Option<&Path>,
     quiet: bool,
+    interpreted: bool,
 ) -> u8 {
     if let Some(s) = stop {
         set.push(format!("sim.stop={s}"));
@@ -40,7 +41,6 @@ pub fn run(
         Ok(p) => p,
         Err(code) => return code,
     };
-    let mut sim = Simulator::new(&plan);
     let mut progress = Progress::new(quiet);
     let mut report = |k, n| progress.update(k, n);
     let started = Instant::now();
@@ -67,26 +67,31 @@ pub fn run(
         (None, Some(s)) => s,
         (None, None) => &mut null,
     };
-    let outcome = sim.run(
+    let run = crate::kernels::simulate(
+        &plan,
         rec,
         RunOptions {
             progress: Some(&mut report),
             cancel: Some(&cancel),
         },
+        interpreted,
     );
+    let outcome = run.outcome;
     let wall = started.elapsed().as_secs_f64();
     progress.finish();
     match &outcome.status {
         Status::Completed => {
             if !quiet {
                 println!(
-                    "{}: {} steps, {} s simulated in {:.3} s wall ({:.0}x real time), solver {}",
+                    "{}: {} steps, {} s simulated in {:.3} s wall ({:.0}x real time), solver {}, {}",
                     file.display(),
                     outcome.step,
                     outcome.t,
                     wall,
                     outcome.t / wall.max(1e-9),
-                    plan.sim.solver
+                    plan.sim.solver,
+                    run.kernel
+                        .map_or("interpreted".to_string(), |k| format!("compiled kernel {k}"))
                 );
                 if let (Some(p), Some(st)) = (out, mcap.as_ref().and_then(McapRecorder::stats)) {
                     println!(
@@ -99,7 +104,7 @@ pub fn run(
                 // A diagram with a `report:` section says what matters: its summary
                 // replaces the dump of every output's final value.
                 if summary.is_none() {
-                    print_final_values(&plan, sim.signals());
+                    print_final_values(&plan, &run.signals);
                 }
                 if let Some(rec) = &summary {
                     let name = file.file_stem().map_or_else(

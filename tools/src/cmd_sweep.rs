@@ -42,6 +42,8 @@ pub struct Args {
     pub collect: Option<PathBuf>,
     /// Print nothing but errors.
     pub quiet: bool,
+    /// Never use a compiled kernel.
+    pub interpreted: bool,
 }
 
 /// Runs the sweep (or the merge) and returns the exit code.
@@ -194,6 +196,7 @@ fn execute(file: &Path, args: &Args, p: Prepared) -> u8 {
         jobs,
         mcap_dir: args.mcap.then(|| args.out.clone()),
         cancel: &cancel,
+        interpreted: args.interpreted,
     };
     let job_list: Vec<Job> = p.jobs.iter().map(|(j, _, _)| j.clone()).collect();
     let mut progress = Progress::counting(args.quiet, "cases");

@@ -15,6 +15,7 @@ mod cmd_sweep;
 mod cmd_test;
 mod escape;
 mod graph_view;
+mod kernels;
 mod progress;
 mod report;
 mod sweep;
@@ -53,6 +54,10 @@ enum Command {
         /// Print nothing but errors.
         #[arg(long, short)]
         quiet: bool,
+        /// Evaluate the blocks through the interpreter even when the tool has a
+        /// compiled kernel for the diagram's structure (the results are the same).
+        #[arg(long)]
+        interpreted: bool,
     },
     /// Summarise an MCAP log: channels, counts, time range, run metadata.
     Inspect {
@@ -168,6 +173,9 @@ enum Command {
         /// Print nothing but errors.
         #[arg(long, short)]
         quiet: bool,
+        /// Evaluate through the interpreter, not a compiled kernel (as for `run`).
+        #[arg(long)]
+        interpreted: bool,
     },
     /// Run YAML test cases: a diagram plus `expect` assertions on its signals.
     Test {
@@ -178,6 +186,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
+    default_sigpipe();
     let cli = Cli::parse();
     let code = match cli.command {
         Command::Run {
@@ -186,7 +195,8 @@ fn main() -> ExitCode {
             stop,
             out,
             quiet,
-        } => cmd_run::run(&file, set, stop, out.as_deref(), quiet),
+            interpreted,
+        } => cmd_run::run(&file, set, stop, out.as_deref(), quiet, interpreted),
         Command::Inspect { file } => cmd_inspect::inspect(&file),
         Command::Export { file, csv } => cmd_export::export(&file, &csv),
         Command::Rerun { file, out } => cmd_rerun::rerun(&file, out.as_deref()),
@@ -211,6 +221,7 @@ fn main() -> ExitCode {
             shard,
             collect,
             quiet,
+            interpreted,
         } => cmd_sweep::sweep(cmd_sweep::Args {
             file,
             set,
@@ -222,6 +233,7 @@ fn main() -> ExitCode {
             shard,
             collect,
             quiet,
+            interpreted,
         }),
     };
     ExitCode::from(code)
@@ -270,4 +282,16 @@ pub fn compile(file: &std::path::Path, set: &[String]) -> Result<ferrolink_graph
         eprintln!("{e}");
         DIAGRAM_ERROR
     })
+}
+
+/// Restores the default action for SIGPIPE: `ferrolink run d.yaml | head` then ends
+/// quietly when `head` has read enough, as a Unix tool does, instead of panicking at
+/// the next `println!` (Rust ignores SIGPIPE and reports the write error).
+fn default_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called first thing in `main`, before any other thread exists; `signal`
+    // with `SIG_DFL` installs no handler code.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
 }

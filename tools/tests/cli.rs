@@ -368,10 +368,10 @@ fn run_prints_the_summary_without_a_log_and_report_rejects_bad_logs() {
 fn codegen_prints_the_committed_kernel_and_refuses_a_bad_name() {
     let out = ferrolink(&["codegen", "diagrams/paper_lissajous.yaml"]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out));
-    let committed = std::fs::read(root().join("tests/kernels/paper_lissajous.rs")).unwrap();
+    let committed = std::fs::read(root().join("tools/src/kernels/paper_lissajous.rs")).unwrap();
     assert!(
         out.stdout == committed,
-        "`ferrolink codegen diagrams/paper_lissajous.yaml` differs from tests/kernels/paper_lissajous.rs"
+        "`ferrolink codegen diagrams/paper_lissajous.yaml` differs from tools/src/kernels/paper_lissajous.rs"
     );
     let bad = ferrolink(&[
         "codegen",
@@ -387,4 +387,48 @@ fn codegen_prints_the_committed_kernel_and_refuses_a_bad_name() {
     );
     let missing = ferrolink(&["codegen", "diagrams/no_such.yaml"]);
     assert_eq!(missing.status.code(), Some(2), "{}", text(&missing));
+}
+
+#[test]
+fn run_uses_the_compiled_kernel_and_prints_what_the_interpreter_does() {
+    let args = ["run", "diagrams/paper_perturbed.yaml", "--stop", "3"];
+    let compiled = ferrolink(&args);
+    let interpreted = ferrolink(&[&args[..], &["--interpreted"]].concat());
+    for o in [&compiled, &interpreted] {
+        assert_eq!(o.status.code(), Some(0), "{}", text(o));
+    }
+    let (c, i) = (text(&compiled), text(&interpreted));
+    let first = |s: &str| s.lines().next().unwrap_or_default().to_string();
+    assert!(first(&c).ends_with("compiled kernel PaperLissajous"), "{c}");
+    assert!(first(&i).ends_with("solver rk4, interpreted"), "{i}");
+    // Everything after the timing line (the report summary) is the same text.
+    let rest = |s: &str| s.lines().skip(1).collect::<Vec<_>>().join("\n");
+    assert!(rest(&c).contains("RMSE"), "{c}");
+    assert_eq!(rest(&c), rest(&i));
+}
+
+#[cfg(unix)]
+#[test]
+fn a_closed_stdout_ends_the_run_quietly() {
+    use std::os::unix::process::ExitStatusExt;
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ferrolink"))
+        .args(["run", "diagrams/paper_lissajous.yaml", "--stop", "10"])
+        .current_dir(root())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the ferrolink binary runs");
+    // `ferrolink run ... | head -0`: nobody reads the summary (closed long before the
+    // 10 s flight ends and the summary is printed).
+    drop(child.stdout.take());
+    let out = child.wait_with_output().expect("it ends");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(
+        out.status.signal(),
+        Some(13),
+        "ended by SIGPIPE: {:?}",
+        out.status
+    );
 }

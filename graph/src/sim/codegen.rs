@@ -21,6 +21,7 @@
 //! The output is deterministic (the same plan gives the same text) and meant to be
 //! pulled in with `include!`, from a committed file or from a build script's `OUT_DIR`.
 
+use std::collections::HashMap;
 use std::fmt::Write;
 
 use super::exec::{Eval, Exec};
@@ -46,7 +47,7 @@ pub fn generate(plan: &Plan, name: &str, origin: &str) -> String {
     for method in ["major", "stage", "late"] {
         let _ = writeln!(
             o,
-            "    fn {method}(&self, k: u64, t: f64, x: &[f64], f: &mut Frame<'_>, dx: &mut [f64]) {{\n        \
+            "    #[inline]\n    fn {method}(&self, k: u64, t: f64, x: &[f64], f: &mut Frame<'_>, dx: &mut [f64]) {{\n        \
              let (s, xd) = (fixed_mut::<NS>(f.signals), fixed::<NXD>(f.xd));\n        \
              self.{method}_pass(k, t, fixed::<NXC>(x), s, xd, fixed_mut::<NXC>(dx), f.current);\n    \
              }}"
@@ -174,7 +175,7 @@ fn pass(o: &mut String, plan: &Plan, method: &str, list: &[Eval], call: Call) {
     let _ = writeln!(
         o,
         "    #[allow(unused_variables, clippy::too_many_arguments)]\n    \
-         #[inline]\n    \
+         #[inline(always)]\n    \
          fn {method}_pass(\n        \
          &self,\n        \
          k: u64,\n        \
@@ -186,7 +187,10 @@ fn pass(o: &mut String, plan: &Plan, method: &str, list: &[Eval], call: Call) {
          current: &mut usize,\n    \
          ) {{"
     );
-    for ev in list {
+    // Where this pass holds each signal it has computed so far: the local output array
+    // of the call that last wrote it. Later calls read those locals, not `s`.
+    let mut local: HashMap<usize, String> = HashMap::new();
+    for (c, ev) in list.iter().enumerate() {
         let b = ev.slot;
         let pb = &plan.blocks[b];
         let discrete = call == Call::Major && ev.rate != Rate::Continuous;
@@ -206,59 +210,90 @@ fn pass(o: &mut String, plan: &Plan, method: &str, list: &[Eval], call: Call) {
             o,
             "{indent}let cx = Context {{ t, step: k, {hit}, key: self.key[{b}] }};"
         );
-        let (xc, xdr, ins) = (ev.xc.range(), ev.xd.range(), ev.inputs.range());
+        let (xc, xdr) = (ev.xc.range(), ev.xd.range());
         let _ = writeln!(
             o,
             "{indent}let st = State {{ xc: &x[{}..{}], xd: &xd[{}..{}] }};",
             xc.start, xc.end, xdr.start, xdr.end
         );
+        let sources = input_sources(plan, b);
+        debug_assert_eq!(ev.inputs.range().len(), sources.len());
+        let read = |e: &Option<usize>| match e {
+            None => "0.0".to_string(),
+            Some(i) => local.get(i).cloned().unwrap_or_else(|| format!("s[{i}]")),
+        };
         let _ = writeln!(
             o,
             "{indent}let ui: [f64; {}] = [{}];",
-            ins.len(),
-            input_sources(plan, b)
-                .iter()
-                .map(|e| e.map_or("0.0".to_string(), |i| format!("s[{i}]")))
-                .collect::<Vec<_>>()
-                .join(", ")
+            sources.len(),
+            sources.iter().map(read).collect::<Vec<_>>().join(", ")
         );
-        debug_assert_eq!(ins.len(), input_sources(plan, b).len());
         let _ = writeln!(
             o,
             "{indent}let ui = Inputs::new(&ui, &{:?});",
             ev.in_offsets
         );
-        let outs = ev.outputs.range();
-        let dxr = format!("&mut dx[{}..{}]", xc.start, xc.end);
-        match call {
-            Call::Late => {
+        // Outputs and derivative go through local arrays, starting from the buffers'
+        // values (a block need not write every element) and written back after the call.
+        // The compiler keeps them in registers, and later blocks read them there: it
+        // need not prove that no write in between touched `s`.
+        let (ys, dxs) = (span(ev.outputs.range()), span(xc.clone()));
+        let computes_dx = call == Call::Late || ev.derivatives;
+        if computes_dx {
+            let _ = writeln!(o, "{indent}let mut d = *fixed::<{}>(&dx[{dxs}]);", xc.len());
+        }
+        if call == Call::Late {
+            let _ = writeln!(
+                o,
+                "{indent}Block::derivatives(self.b{b}, &cx, &st, &ui, &mut d);"
+            );
+        } else {
+            let _ = writeln!(
+                o,
+                "{indent}let mut o{c} = *fixed::<{}>(&s[{ys}]);",
+                ev.outputs.range().len()
+            );
+            let _ = writeln!(
+                o,
+                "{indent}let mut y = Outputs::new(&mut o{c}, &{:?});",
+                ev.out_offsets
+            );
+            if ev.derivatives {
                 let _ = writeln!(
                     o,
-                    "{indent}Block::derivatives(self.b{b}, &cx, &st, &ui, {dxr});"
+                    "{indent}Block::outputs_and_derivatives(self.b{b}, &cx, &st, &ui, &mut y, &mut d);"
+                );
+            } else {
+                let _ = writeln!(
+                    o,
+                    "{indent}Block::outputs(self.b{b}, &cx, &st, &ui, &mut y);"
                 );
             }
-            _ => {
-                let _ = writeln!(
-                    o,
-                    "{indent}let mut y = Outputs::new(&mut s[{}..{}], &{:?});",
-                    outs.start, outs.end, ev.out_offsets
-                );
-                if ev.derivatives {
-                    let _ = writeln!(
-                        o,
-                        "{indent}Block::outputs_and_derivatives(self.b{b}, &cx, &st, &ui, &mut y, {dxr});"
-                    );
+            let _ = writeln!(
+                o,
+                "{indent}*fixed_mut::<{}>(&mut s[{ys}]) = o{c};",
+                ev.outputs.range().len()
+            );
+            // A discrete block's locals end with its `if`: later calls read `s`.
+            for (j, i) in ev.outputs.range().enumerate() {
+                if discrete {
+                    local.remove(&i);
                 } else {
-                    let _ = writeln!(
-                        o,
-                        "{indent}Block::outputs(self.b{b}, &cx, &st, &ui, &mut y);"
-                    );
+                    local.insert(i, format!("o{c}[{j}]"));
                 }
             }
+        }
+        if computes_dx {
+            let _ = writeln!(o, "{indent}*fixed_mut::<{}>(&mut dx[{dxs}]) = d;", xc.len());
         }
         if discrete {
             o.push_str("        }\n");
         }
     }
     o.push_str("    }\n");
+}
+
+/// `a..b`, as Rust source.
+fn span(r: std::ops::Range<usize>) -> String {
+    format!("{}..{}", r.start, r.end)
 }

@@ -15,8 +15,9 @@ use crossbeam::channel;
 use ferrolink_graph::compile::parse_overrides;
 use ferrolink_graph::mcap_log::{McapRecorder, RunInfo};
 use ferrolink_graph::recorder::Tee;
-use ferrolink_graph::{RunOptions, Simulator};
+use ferrolink_graph::RunOptions;
 
+use crate::kernels;
 use crate::report::metrics::Metrics;
 use crate::report::recorder::ReportRecorder;
 
@@ -59,6 +60,8 @@ pub struct Options<'a> {
     pub mcap_dir: Option<PathBuf>,
     /// Checked between cases and inside each run (Ctrl-C).
     pub cancel: &'a AtomicBool,
+    /// Never use a compiled kernel.
+    pub interpreted: bool,
 }
 
 /// The name of case `index` (its MCAP file stem and its `RunData` name).
@@ -158,7 +161,6 @@ fn simulate(job: &Job, opts: &Options) -> CaseOutcome {
     // The same recorder as `ferrolink run`'s summary: the report's signals only, each
     // at its log rate, preallocated.
     let mut rec = ReportRecorder::new(report);
-    let mut sim = Simulator::new(&plan);
     let run_opts = || RunOptions {
         progress: None,
         cancel: Some(opts.cancel),
@@ -178,9 +180,9 @@ fn simulate(job: &Job, opts: &Options) -> CaseOutcome {
                 a: &mut mcap,
                 b: &mut rec,
             };
-            sim.run(&mut tee, run_opts())
+            kernels::simulate(&plan, &mut tee, run_opts(), opts.interpreted).outcome
         }
-        None => sim.run(&mut rec, run_opts()),
+        None => kernels::simulate(&plan, &mut rec, run_opts(), opts.interpreted).outcome,
     };
     let data = rec.run_data(&plan, &name, &outcome);
     CaseOutcome::Ran(Box::new(Metrics::compute(&data)))
