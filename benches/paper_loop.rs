@@ -5,9 +5,11 @@
 //! checked bit-identical by `tests/fused_matches.rs`, and here again on the final plant
 //! state after the full flight).
 //!
-//! `cargo bench --bench paper_loop` prints a Markdown table of medians. `REPEAT=N`
-//! (default 5) sets the runs per mode, `STOP=S` shortens the flight, `ONLY=name` (one of
-//! `none`, `default`, `every`, `fused`) runs one mode once, for a profiler.
+//! `cargo bench --bench paper_loop` prints a Markdown table of medians, and each mode's
+//! fastest run. `REPEAT=N` (default 5) sets the runs per mode, `STOP=S` shortens the
+//! flight, `ONLY=name` (one of `none`, `generated`, `default`, `every`, `fused`) runs one
+//! mode once, for a profiler. `generated` is the framework on the kernel `ferrolink
+//! codegen` generates for the diagram (`tools/src/kernels/paper_lissajous.rs`).
 //!
 //! Besides wall time it reports CPU time per thread (Linux `/proc`): the simulation
 //! thread's, and the MCAP writer thread's. On a machine shared with other work, wall time
@@ -157,7 +159,7 @@ fn env<T: std::str::FromStr>(name: &str, default: T) -> T {
 /// fused loop (`None`).
 type Mode = Option<(Log, bool)>;
 
-const MODES: [(&str, Mode); 5] = [
+const MODES: [(&str, Mode); 6] = [
     ("framework, no log (NullRecorder)", Some((Log::None, false))),
     (
         "framework, generated kernel, no log",
@@ -166,6 +168,10 @@ const MODES: [(&str, Mode); 5] = [
     (
         "framework, default MCAP log (100 Hz)",
         Some((Log::Default, false)),
+    ),
+    (
+        "framework, generated kernel, default MCAP log",
+        Some((Log::Default, true)),
     ),
     (
         "framework, MCAP every signal every step",
@@ -222,30 +228,48 @@ fn main() {
     let wall: Vec<f64> = (0..MODES.len()).map(|i| med(i, |t| t.wall)).collect();
     let cpu: Vec<f64> = (0..MODES.len()).map(|i| med(i, |t| t.cpu)).collect();
     let other: Vec<f64> = (0..MODES.len()).map(|i| med(i, |t| t.other)).collect();
+    // The fastest run of each mode: on a shared machine the least disturbed one.
+    let best: Vec<f64> = (0..MODES.len())
+        .map(|i| {
+            times[i]
+                .iter()
+                .map(|t| t.wall)
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect();
     println!(
-        "| mode | wall s | CPU s, simulation thread | CPU s, log writer | steps/s | real-time factor | / fused (wall; CPU) | / no log (wall; CPU) | log |"
+        "| mode | wall s | CPU s, simulation thread | CPU s, log writer | steps/s | real-time factor | / fused (wall; CPU) | / no log (wall; CPU) | best wall s (/ fused best) | log |"
     );
-    println!("|---|---:|---:|---:|---:|---:|---:|---:|---|");
+    println!("|---|---:|---:|---:|---:|---:|---:|---:|---:|---|");
     for (i, (name, mode)) in MODES.iter().enumerate() {
         let log = match logs[i] {
             (0, _) => "-".to_string(),
             (n, b) => format!("{n} messages, {:.0} MB", b as f64 / 1e6),
         };
         let (writer, vs_unlogged) = match (mode, logs[i]) {
-            (Some(_), (n, _)) if n > 0 => (
-                format!("{:.3}", other[i]),
-                format!("{:.2}; {:.2}", wall[i] / wall[0], cpu[i] / cpu[0]),
-            ),
+            (Some((_, generated)), (n, _)) if n > 0 => {
+                // Against the unlogged run of the same kernel.
+                let u = MODES
+                    .iter()
+                    .position(|(_, m)| *m == Some((Log::None, *generated)))
+                    .expect("an unlogged mode of each kernel");
+                (
+                    format!("{:.3}", other[i]),
+                    format!("{:.2}; {:.2}", wall[i] / wall[u], cpu[i] / cpu[u]),
+                )
+            }
             _ => ("-".to_string(), "-".to_string()),
         };
         println!(
-            "| {name} | {:.3} | {:.3} | {writer} | {:.0} | {:.0} | {:.2}; {:.2} | {vs_unlogged} | {log} |",
+            "| {name} | {:.3} | {:.3} | {writer} | {:.0} | {:.0} | {:.2}; {:.2} | {vs_unlogged} | {:.3} ({:.2}) | {log} |",
             wall[i],
             cpu[i],
             steps / wall[i],
             stop / wall[i],
             wall[i] / wall[FUSED],
             cpu[i] / cpu[FUSED],
+            best[i],
+            best[i] / best[FUSED],
         );
     }
     println!(
