@@ -91,15 +91,23 @@ impl Block for Sum {
 
     #[inline]
     fn outputs(&self, _cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
-        let y = y.port(0);
-        y.fill(0.0);
-        for (i, &minus) in self.minus.iter().enumerate() {
-            let ui = u.port(i);
-            if minus {
-                y.iter_mut().zip(ui).for_each(|(y, u)| *y -= u);
-            } else {
-                y.iter_mut().zip(ui).for_each(|(y, u)| *y += u);
+        // Element by element, each sum in a register: 0 ± u1 ± u2 ..., the inputs in
+        // `signs` order (ports concatenated, `width` elements each). Summing into `y` in
+        // memory input by input gives the same bits, but makes every addition wait for
+        // the store of the one before.
+        let (u, y) = (u.all(), y.all());
+        let width = y.len();
+        for (j, y) in y.iter_mut().enumerate() {
+            let mut acc = 0.0;
+            for (i, &minus) in self.minus.iter().enumerate() {
+                let v = u[i * width + j];
+                if minus {
+                    acc -= v;
+                } else {
+                    acc += v;
+                }
             }
+            *y = acc;
         }
     }
 }
