@@ -11,7 +11,7 @@ use ferrolink_graph::sim::codegen;
 pub fn codegen(file: &Path, name: Option<&str>, set: &[String]) -> u8 {
     let name = name.map_or_else(|| camel_case(file), str::to_string);
     if !codegen::is_type_name(&name) {
-        eprintln!("error: `--name {name}`: expected a Rust type name (letters, digits and `_`, not starting with a digit)");
+        eprintln!("error: `--name {name}`: expected a Rust type name (letters, digits and `_`, not starting with a digit, not a keyword)");
         return crate::DIAGRAM_ERROR;
     }
     match crate::compile(file, set) {
@@ -61,6 +61,8 @@ mod tests {
         assert_eq!(camel_case(Path::new("demo-servo.yaml")), "DemoServo");
         assert_eq!(camel_case(Path::new("3d.yaml")), "DiagramKernel");
         assert!(!codegen::is_type_name("a-b"));
+        assert!(!codegen::is_type_name("fn") && !codegen::is_type_name("Self"));
+        assert!(!codegen::is_type_name("_") && !codegen::is_type_name(""));
         assert!(codegen::is_type_name("K2"));
     }
 }

@@ -4,15 +4,19 @@
 //! the compiler may inline it (the library's block methods are `#[inline]`); every
 //! buffer index and port offset is a constant, so bounds checks fold away.
 //!
-//! Each call reads its inputs straight from the signal buffer into a local array, which
-//! the compiler dissolves into registers when it inlines the block: no input buffer.
-//! That is the interpreter's value too: it copies an element at the block's first call
-//! where the source is final, and a final source is not written again in the pass (held
-//! sources not at all between major steps). The one difference is an input not yet final
-//! at a call, which the contract forbids the outputs computed there to depend on (they
-//! are recomputed at the block's later call, before anything reads them). The calls,
-//! their order and their contexts are the interpreter's: the two give the same bits (a
-//! test compares them at every step).
+//! Each call gets its inputs as a local array, from the local outputs of the call of this
+//! pass that computed them, or from the signal buffer for the others (held, or computed
+//! later in the pass); its outputs and derivative are local arrays written back to the
+//! buffers after the call. Inlined, these dissolve into registers: no input buffer, and
+//! a value flows from the block that computes it to the blocks that read it without the
+//! compiler having to prove that no store in between touched it. These are the
+//! interpreter's values too: it copies an element at the block's first call where the
+//! source is final, and a final source is not written again in the pass (held sources
+//! not at all between major steps). The one difference is an input not yet final at a
+//! call, which the contract forbids the outputs computed there to depend on (they are
+//! recomputed at the block's later call, before anything reads them). The calls, their
+//! order and their contexts are the interpreter's: the two give the same bits (a test
+//! compares them at every step).
 //!
 //! Parameter values, random keys and sample periods are read from the plan when the
 //! kernel is built, so one kernel serves every `--set` of its diagram that leaves the
@@ -67,12 +71,22 @@ pub fn generate(plan: &Plan, name: &str, origin: &str) -> String {
 
 /// Whether `name` can name the generated type: a Rust identifier that is not a keyword.
 pub fn is_type_name(name: &str) -> bool {
+    // Strict and reserved keywords of the 2021 edition (and `gen`, reserved in 2024).
+    const KEYWORDS: [&str; 52] = [
+        "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn",
+        "for", "if", "impl", "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref",
+        "return", "self", "Self", "static", "struct", "super", "trait", "true", "type", "unsafe",
+        "use", "where", "while", "async", "await", "dyn", "abstract", "become", "box", "do",
+        "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "try",
+        "gen",
+    ];
     let mut chars = name.chars();
     chars
         .next()
         .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-        && !matches!(name, "Self" | "_")
+        && name != "_"
+        && !KEYWORDS.contains(&name)
 }
 
 fn header(o: &mut String, plan: &Plan, name: &str, origin: &str) {
