@@ -1,7 +1,7 @@
 //! MCAP logging: every logged block as a CDR channel with a ros2msg schema generated
 //! from its ports, written by a thread of its own, so encoding overlaps the simulation.
 //!
-//! - one channel per block, one field per port (float64, or float64[N]);
+//! - one channel per block, one field per port (`float64`, or `float64[N]`);
 //! - `log_time = publish_time = k·dt` in integer nanoseconds from the step counter;
 //! - attachments: every source file as loaded, and the resolved parameters;
 //! - metadata `run` (seed, dt, stop, solver, tool, diagram hash, command line) at the

@@ -9,7 +9,7 @@
 //! - one key per role (`position`, `disturbance_estimate`, ...): a JSON array with one
 //!   object per element, in order: `{"name": "quad.pos[0]", "topic": "/quad", "field":
 //!   "pos", "index": 0, "label": "x", "unit": "m"}`. The element's samples are value
-//!   `index` of field `field` of the messages on `topic` (a float64 or float64[N] field
+//!   `index` of field `field` of the messages on `topic` (a `float64` or `float64[N]` field
 //!   of the channel's ros2msg schema), at their log times.
 //!
 //! JSON is also YAML, so [`decode`] reads it with serde_yaml; Python's `json` reads it too.

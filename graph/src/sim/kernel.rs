@@ -3,7 +3,7 @@
 //! The run loop (major steps, discrete updates, recording, the solver) is the same for
 //! every diagram; the kernel walks the resolved schedule. [`Interpreted`] walks the flat
 //! call lists of `exec.rs` through `dyn Block`. A generated kernel
-//! ([`crate::codegen`], `ferrolink codegen FILE`) is the same walk written out as Rust
+//! ([`super::codegen`], `ferrolink codegen FILE`) is the same walk written out as Rust
 //! for one diagram's structure: every call static (so the compiler may inline it),
 //! every buffer index a constant. Both do exactly the same calls with the same inputs
 //! in the same order, so they give the same bits.

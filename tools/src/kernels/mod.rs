@@ -2,11 +2,11 @@
 //! `ferrolink codegen` (the files beside this one; `tests/kernels.rs` checks they are
 //! current and give the interpreter's bits). A run whose plan has the structure of one of
 //! them uses it, whatever its parameter values, seed or stop time: `ferrolink run` and
-//! `ferrolink sweep` of the paper diagrams and their `--set` variants run about 2.5x
+//! `ferrolink sweep` of the paper diagrams and their `--set` variants run about 2.7x
 //! faster, with the same results to the bit. Any other plan runs on the interpreter.
 //!
-//! To add one: `ferrolink codegen FILE > tools/src/kernels/NAME.rs`, a module below and
-//! a line in [`simulate`], and an entry in `tests/kernels.rs`.
+//! To add one: `ferrolink codegen FILE > tools/src/kernels/NAME.rs`, a line in the
+//! `compiled_kernels!` list below, and an entry in `tests/kernels.rs`.
 
 use ferrolink_graph::recorder::Recorder;
 use ferrolink_graph::sim::kernel::layout_fingerprint;
@@ -20,25 +20,42 @@ mod facade {
     pub use ferrolink_graph as graph;
 }
 
-mod paper_lissajous {
-    use super::facade as ferrolink;
-    include!("paper_lissajous.rs");
+/// Declares each compiled kernel's module (`module::Type = "file.rs"`) and
+/// `compiled`, which runs a plan on the one whose layout it has: one list for both.
+macro_rules! compiled_kernels {
+    ($($module:ident :: $kernel:ident = $file:literal),* $(,)?) => {
+        $(mod $module {
+            use super::facade as ferrolink;
+            include!($file);
+        })*
+
+        /// Runs `plan` on the compiled kernel of its structure; `Err(opts)` back when
+        /// there is none.
+        fn compiled<'o>(
+            plan: &Plan,
+            rec: &mut dyn Recorder,
+            opts: RunOptions<'o>,
+        ) -> Result<Simulated, RunOptions<'o>> {
+            let layout = layout_fingerprint(plan);
+            // `new` checks the layout again and every block's type: it cannot fail once
+            // the layout matched, and leaves the plan to the interpreter if it did.
+            $(if layout == $module::LAYOUT {
+                if let Ok(k) = $module::$kernel::new(plan) {
+                    let sim = Simulator::with_kernel(plan, k);
+                    return Ok(finish(sim, Some(stringify!($kernel)), rec, opts));
+                }
+            })*
+            Err(opts)
+        }
+    };
 }
 
-mod paper_helix {
-    use super::facade as ferrolink;
-    include!("paper_helix.rs");
-}
-
-mod baseline_lissajous {
-    use super::facade as ferrolink;
-    include!("baseline_lissajous.rs");
-}
-
-mod baseline_helix {
-    use super::facade as ferrolink;
-    include!("baseline_helix.rs");
-}
+compiled_kernels!(
+    paper_lissajous::PaperLissajous = "paper_lissajous.rs",
+    paper_helix::PaperHelix = "paper_helix.rs",
+    baseline_lissajous::BaselineLissajous = "baseline_lissajous.rs",
+    baseline_helix::BaselineHelix = "baseline_helix.rs",
+);
 
 /// A finished run.
 pub struct Simulated {
@@ -50,18 +67,6 @@ pub struct Simulated {
     pub kernel: Option<&'static str>,
 }
 
-/// The compiled kernels, each as `module::Type`.
-macro_rules! with_kernels {
-    ($apply:ident) => {
-        $apply!(
-            paper_lissajous::PaperLissajous,
-            paper_helix::PaperHelix,
-            baseline_lissajous::BaselineLissajous,
-            baseline_helix::BaselineHelix
-        )
-    };
-}
-
 /// Runs `plan` into `rec`, on its compiled kernel when the tool has one for its
 /// structure and `interpreted` is false, else on the interpreter.
 pub fn simulate(
@@ -70,22 +75,14 @@ pub fn simulate(
     opts: RunOptions,
     interpreted: bool,
 ) -> Simulated {
-    if !interpreted {
-        let layout = layout_fingerprint(plan);
-        // `new` checks the layout again and every block's type: it cannot fail once
-        // the layout matched, and falls back to the interpreter if it did.
-        macro_rules! dispatch {
-            ($($module:ident :: $kernel:ident),*) => {
-                $(if layout == $module::LAYOUT {
-                    if let Ok(k) = $module::$kernel::new(plan) {
-                        let sim = Simulator::with_kernel(plan, k);
-                        return finish(sim, Some(stringify!($kernel)), rec, opts);
-                    }
-                })*
-            };
+    let opts = if interpreted {
+        opts
+    } else {
+        match compiled(plan, rec, opts) {
+            Ok(done) => return done,
+            Err(opts) => opts,
         }
-        with_kernels!(dispatch);
-    }
+    };
     finish(Simulator::new(plan), None, rec, opts)
 }
 
