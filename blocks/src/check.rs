@@ -96,6 +96,7 @@ pub fn matrix(field: &str, rows: &[Vec<f64>]) -> Result<DMatrix<f64>, ParamError
                     PathSeg::Index(j),
                 ],
                 message: format!("must be finite, got {}", r[j]),
+                ..Default::default()
             });
         }
     }

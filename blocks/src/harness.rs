@@ -13,8 +13,8 @@
 //! with a clear message is the failure report.
 
 use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, SampleTime, State};
-use crate::params::{BuildContext, ParamError};
-use crate::registry::find_kind;
+use crate::params::{self, BuildContext, FromParams, ParamError};
+use crate::registry::{find_kind, Registry};
 
 /// One block with its own input, output and state buffers.
 pub struct Harness {
@@ -61,6 +61,33 @@ impl Harness {
         let value: serde_yaml::Value = serde_yaml::from_str(params_yaml)
             .map_err(|e| ParamError::new("", format!("bad YAML: {e}")))?;
         Ok(Self::new((info.build)(&value, cx)?))
+    }
+
+    /// Builds kind `kind` of `registry` (the library's extended with a user's own) from
+    /// YAML parameters.
+    pub fn of_kind_in(
+        registry: &Registry,
+        kind: &str,
+        params_yaml: &str,
+        cx: &BuildContext,
+    ) -> Result<Self, ParamError> {
+        let info = registry
+            .find(kind)
+            .ok_or_else(|| ParamError::new("", format!("unknown kind `{kind}`")))?;
+        let value: serde_yaml::Value = serde_yaml::from_str(params_yaml)
+            .map_err(|e| ParamError::new("", format!("bad YAML: {e}")))?;
+        Ok(Self::new((info.build)(&value, cx)?))
+    }
+
+    /// Builds block type `B` (a user's own, not registered anywhere) from YAML
+    /// parameters, exactly as the compiler would.
+    pub fn of_type<B: FromParams>(
+        params_yaml: &str,
+        cx: &BuildContext,
+    ) -> Result<Self, ParamError> {
+        let value: serde_yaml::Value = serde_yaml::from_str(params_yaml)
+            .map_err(|e| ParamError::new("", format!("bad YAML: {e}")))?;
+        Ok(Self::new(params::build::<B>(&value, cx)?))
     }
 
     /// The block's declaration.

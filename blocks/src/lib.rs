@@ -20,4 +20,4 @@ pub mod rng;
 
 pub use contract::{Block, BlockSpec, Context, Inputs, Outputs, PortSpec, SampleTime, State};
 pub use params::{BuildContext, ParamDoc, ParamError, Params};
-pub use registry::{find_kind, kinds, KindInfo};
+pub use registry::{find_kind, kinds, KindInfo, Registry};

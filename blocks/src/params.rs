@@ -45,12 +45,21 @@ pub const SAMPLE_TIME_FIELD: &str = "sample_time";
 
 /// A parameter that failed to parse or validate. `field` is the path inside the block's
 /// `params` mapping (empty for the mapping itself), so the compiler can point at the line.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// An error inside a string value (a syntax error in an `expression` block's formula)
+/// also carries `span`, the byte range of the offending characters in the string as
+/// parsed, so the compiler can point at the character, not only at the value.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct ParamError {
     /// Path to the offending value inside `params`, e.g. `[Key("A"), Index(1)]`.
     pub field: Vec<PathSeg>,
     /// What is wrong and what was expected.
     pub message: String,
+    /// Byte range inside the string value at `field` that the error is about, if the
+    /// value is a string and the error is about part of it.
+    pub span: Option<std::ops::Range<usize>>,
+    /// A `help:` line for the user (a did-you-mean, the valid choices), if any.
+    pub help: Option<String>,
 }
 
 impl ParamError {
@@ -64,7 +73,29 @@ impl ParamError {
         ParamError {
             field,
             message: message.into(),
+            ..Default::default()
         }
+    }
+
+    /// An error about the bytes `span` of the string value at `field` (a path inside
+    /// `params`).
+    pub fn in_string(
+        field: Vec<PathSeg>,
+        span: std::ops::Range<usize>,
+        message: impl Into<String>,
+    ) -> Self {
+        ParamError {
+            field,
+            message: message.into(),
+            span: Some(span),
+            help: None,
+        }
+    }
+
+    /// The same error with a `help:` line.
+    pub fn with_help(mut self, help: impl Into<String>) -> Self {
+        self.help = Some(help.into());
+        self
     }
 
     /// An error about the `sample_time` the diagram gave the block (not a parameter:
@@ -73,6 +104,7 @@ impl ParamError {
         ParamError {
             field: vec![PathSeg::Key(SAMPLE_TIME_FIELD.to_string())],
             message: message.into(),
+            ..Default::default()
         }
     }
 
@@ -81,6 +113,7 @@ impl ParamError {
         ParamError {
             field: vec![PathSeg::Key(field.to_string()), PathSeg::Index(index)],
             message: message.into(),
+            ..Default::default()
         }
     }
 }
@@ -177,6 +210,7 @@ pub fn parse<P: Params>(value: &serde_yaml::Value) -> Result<P, ParamError> {
         ParamError {
             field,
             message: e.into_inner().to_string(),
+            ..Default::default()
         }
     })
 }

@@ -24,6 +24,10 @@ pub struct KindInfo {
     /// Parses the YAML `params` and returns them complete, every default filled in (for
     /// the run record).
     pub resolve: fn(&serde_yaml::Value) -> Result<serde_yaml::Value, ParamError>,
+    /// A mapping among the parameters whose entries `--set ID.NAME=VALUE` reaches when
+    /// `NAME` is one of its keys and not a parameter itself: `constants` of the
+    /// `expression` and `ode` kinds, so `--set law.kp=5` sets `constants.kp`.
+    pub set_into: Option<&'static str>,
 }
 
 impl std::fmt::Debug for KindInfo {
@@ -43,7 +47,15 @@ impl KindInfo {
             params: <B::Params as Params>::docs,
             build: params::build::<B>,
             resolve: params::resolve::<B::Params>,
+            set_into: None,
         }
+    }
+
+    /// The same kind with `--set ID.NAME` reaching the entries of the parameter mapping
+    /// `key` (see [`KindInfo::set_into`]).
+    pub const fn with_set_into(mut self, key: &'static str) -> KindInfo {
+        self.set_into = Some(key);
+        self
     }
 
     /// The first line of the doc.
@@ -57,20 +69,100 @@ impl KindInfo {
     }
 }
 
-/// Every block kind, in the order `ferrolink blocks` lists them.
+/// A set of block kinds: the library's, extended with a user's own.
+///
+/// The compiler finds every `kind:` of a diagram in a registry value, so a user's crate
+/// adds kinds without editing ours:
+///
+/// ```
+/// use ferrolink_blocks::registry::{KindInfo, Registry};
+/// // A user's crate would list its own kinds; here the library's `gain` under a new name.
+/// let mine = [KindInfo { name: "my_gain", ..*Registry::library().find("gain").unwrap() }];
+/// let reg = Registry::library().clone().with(&mine).unwrap();
+/// assert!(reg.find("my_gain").is_some() && reg.find("integrator").is_some());
+/// // A name that is already taken is refused.
+/// assert!(reg.clone().with(&mine).is_err());
+/// ```
+#[derive(Debug, Clone)]
+pub struct Registry {
+    kinds: Vec<KindInfo>,
+}
+
+/// Adding a kind whose name is already registered.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct KindCollision {
+    /// The name registered twice.
+    pub name: &'static str,
+}
+
+impl std::fmt::Display for KindCollision {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "block kind `{}` is registered twice: a kind of your own must not reuse the name \
+             of a library kind or of another of yours (`ferrolink blocks` lists the names taken)",
+            self.name
+        )
+    }
+}
+
+impl std::error::Error for KindCollision {}
+
+impl Registry {
+    /// A registry with no kinds.
+    pub fn empty() -> Self {
+        Registry { kinds: Vec::new() }
+    }
+
+    /// The library's kinds, in the order `ferrolink blocks` lists them.
+    pub fn library() -> &'static Registry {
+        static LIB: std::sync::OnceLock<Registry> = std::sync::OnceLock::new();
+        LIB.get_or_init(|| Registry {
+            kinds: library::all_kinds(),
+        })
+    }
+
+    /// This registry with `kinds` appended; refuses a name already present (in the
+    /// registry or twice in `kinds`).
+    pub fn with(mut self, kinds: &[KindInfo]) -> Result<Self, KindCollision> {
+        for k in kinds {
+            if self.find(k.name).is_some() {
+                return Err(KindCollision { name: k.name });
+            }
+            self.kinds.push(*k);
+        }
+        Ok(self)
+    }
+
+    /// Every kind, library first, then the ones added, in order.
+    pub fn kinds(&self) -> &[KindInfo] {
+        &self.kinds
+    }
+
+    /// The kind called `name`.
+    pub fn find(&self, name: &str) -> Option<&KindInfo> {
+        self.kinds.iter().find(|k| k.name == name)
+    }
+
+    /// Names of every kind, for error messages and did-you-mean.
+    pub fn names(&self) -> Vec<&'static str> {
+        self.kinds.iter().map(|k| k.name).collect()
+    }
+}
+
+/// Every kind of the library, in the order `ferrolink blocks` lists them.
 pub fn kinds() -> &'static [KindInfo] {
-    static ALL: std::sync::OnceLock<Vec<KindInfo>> = std::sync::OnceLock::new();
-    ALL.get_or_init(library::all_kinds)
+    Registry::library().kinds()
 }
 
-/// The kind called `name`.
+/// The library kind called `name`.
 pub fn find_kind(name: &str) -> Option<&'static KindInfo> {
-    kinds().iter().find(|k| k.name == name)
+    Registry::library().find(name)
 }
 
-/// Names of every kind, for error messages and did-you-mean.
+/// Names of every library kind, for error messages and did-you-mean.
 pub fn kind_names() -> Vec<&'static str> {
-    kinds().iter().map(|k| k.name).collect()
+    Registry::library().names()
 }
 
 #[cfg(test)]

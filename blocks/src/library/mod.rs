@@ -3,15 +3,19 @@
 
 use crate::registry::KindInfo;
 
+pub mod custom;
+pub mod delays;
 pub mod discrete;
 pub mod disturbances;
 pub mod dynamics;
 pub mod math;
+pub mod nonlinear;
 pub mod paper;
 pub mod routing;
 pub mod sensors;
 pub mod sources;
 pub mod subsystem;
+pub mod tables;
 pub mod trajectories;
 pub mod values;
 pub mod vehicle;
@@ -21,14 +25,18 @@ pub(crate) fn all_kinds() -> Vec<KindInfo> {
     [
         sources::KINDS,
         math::KINDS,
+        nonlinear::KINDS,
+        tables::KINDS,
         routing::KINDS,
         dynamics::KINDS,
+        delays::KINDS,
         discrete::KINDS,
         vehicle::KINDS,
         trajectories::KINDS,
         disturbances::KINDS,
         sensors::KINDS,
         paper::KINDS,
+        custom::KINDS,
         &[subsystem::KIND],
     ]
     .concat()
