@@ -61,6 +61,30 @@ impl Diagnostic {
         Self::at_pos(sources, file, pos, message)
     }
 
+    /// An error about bytes `span` of the string value at `path` (a formula's syntax
+    /// error): the caret points at the offending characters inside the string.
+    pub fn in_string(
+        sources: &Sources,
+        file: FileId,
+        path: &[PathSeg],
+        span: std::ops::Range<usize>,
+        message: impl Into<String>,
+    ) -> Self {
+        let text = &sources.get(file).text;
+        let Some(start) = crate::locate::locate(text, path, false) else {
+            return Self::at(sources, file, path, false, message);
+        };
+        let at = crate::locate_in_string::position_in_scalar(text, start, span.start);
+        let end = crate::locate_in_string::position_in_scalar(text, start, span.end);
+        let mut d = Self::at_pos(sources, file, at, message);
+        d.span = if end.line == at.line && end.col > at.col {
+            end.col - at.col
+        } else {
+            1
+        };
+        d
+    }
+
     /// An error in a `--set` argument.
     pub fn on_command_line(arg: &str, message: impl Into<String>) -> Self {
         Diagnostic {

@@ -14,6 +14,7 @@
 pub mod compile;
 pub mod diag;
 pub mod locate;
+pub mod locate_in_string;
 pub mod mcap_log;
 pub mod overrides;
 pub mod passes;
@@ -23,6 +24,6 @@ pub mod sim;
 pub mod source;
 pub mod spec;
 
-pub use compile::{compile_file, compile_str, CompileError};
+pub use compile::{compile_file, compile_str, CompileError, Compiler};
 pub use passes::plan::Plan;
 pub use sim::{Outcome, RunOptions, SimError, Simulator, Status};

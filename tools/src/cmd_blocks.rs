@@ -13,7 +13,7 @@ use serde_yaml::Value;
 
 /// Lists every kind, or documents one.
 pub fn blocks(kind: Option<&str>) -> u8 {
-    let kinds = ferrolink_blocks::kinds();
+    let kinds = crate::registry().kinds();
     match kind {
         None => {
             emit(&list_text(kinds));
@@ -260,7 +260,7 @@ mod tests {
 
     #[test]
     fn list_has_every_kind_with_its_summary() {
-        let kinds = ferrolink_blocks::kinds();
+        let kinds = crate::registry().kinds();
         let text = list_text(kinds);
         let gain = text
             .lines()
@@ -331,7 +331,7 @@ mod tests {
 
     #[test]
     fn unknown_kind_suggests_and_lists() {
-        let kinds = ferrolink_blocks::kinds();
+        let kinds = crate::registry().kinds();
         let text = unknown_kind_text("gian", kinds);
         assert!(
             text.starts_with("error: unknown block kind `gian`\n"),

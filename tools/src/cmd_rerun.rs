@@ -3,7 +3,7 @@
 
 use std::path::{Component, Path, PathBuf};
 
-use ferrolink_graph::compile::{compile_file_shown_as, parse_overrides};
+use ferrolink_graph::compile::parse_overrides;
 use ferrolink_graph::mcap_log::read::LogReader;
 use ferrolink_graph::mcap_log::run_record::SOURCE_PREFIX;
 use ferrolink_graph::mcap_log::{McapRecorder, RunInfo};
@@ -86,7 +86,7 @@ fn rerun_inner(path: &Path, out: Option<&Path>) -> Result<bool, String> {
     }
     let top_path = base.join(rel(&top));
     let o = parse_overrides(&overrides).map_err(|d| d.to_string())?;
-    let result = compile_file_shown_as(&top_path, &top, &o, Role::Diagram);
+    let result = crate::compiler().file_shown_as(&top_path, &top, &o, Role::Diagram);
     let new_path = out
         .map(Path::to_path_buf)
         .unwrap_or_else(|| tmp.join("rerun.mcap"));

@@ -20,7 +20,6 @@
 
 use std::path::{Path, PathBuf};
 
-use ferrolink_graph::compile::compile_file_as;
 use ferrolink_graph::diag::{did_you_mean, one_of, Diagnostic, Diagnostics};
 use ferrolink_graph::passes::parse::Role;
 use ferrolink_graph::recorder::MemoryRecorder;
@@ -52,7 +51,7 @@ pub fn test(cases: &[PathBuf]) -> u8 {
 /// Compiles, runs and checks one case; returns its exit code.
 fn run_case(path: &Path, tally: &mut Tally) -> u8 {
     let shown = path.display();
-    let (plan, doc) = match compile_file_as(path, &[], Role::TestCase) {
+    let (plan, doc) = match crate::compiler().file_as(path, &[], Role::TestCase) {
         Ok(x) => x,
         Err(e) => {
             println!("FAIL {shown}");
@@ -259,6 +258,7 @@ fn description(plan: &Plan, file: FileId) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ferrolink_graph::compile::compile_file_as;
 
     /// The repository root.
     fn root() -> PathBuf {

@@ -5,8 +5,6 @@ use std::collections::BTreeMap;
 
 use serde_yaml::{Mapping, Value};
 
-use ferrolink_blocks::registry::find_kind;
-
 use crate::passes::plan::Plan;
 
 /// Facts about the run that only the caller knows.
@@ -71,9 +69,7 @@ pub fn run_metadata(plan: &Plan, info: &RunInfo) -> BTreeMap<String, String> {
 pub fn resolved_params(plan: &Plan) -> String {
     let mut blocks = Mapping::new();
     for b in &plan.blocks {
-        let params = find_kind(b.kind)
-            .and_then(|k| (k.resolve)(&b.params).ok())
-            .unwrap_or_else(|| b.params.clone());
+        let params = (b.resolve)(&b.params).unwrap_or_else(|_| b.params.clone());
         let mut entry = Mapping::new();
         entry.insert("kind".into(), b.kind.into());
         entry.insert("params".into(), params);

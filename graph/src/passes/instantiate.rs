@@ -7,8 +7,7 @@ use std::path::{Path, PathBuf};
 use serde_yaml::{Mapping, Value};
 
 use ferrolink_blocks::params::{format_path, PathSeg, SAMPLE_TIME_FIELD};
-use ferrolink_blocks::registry::{find_kind, kind_names};
-use ferrolink_blocks::{Block, BuildContext, KindInfo, SampleTime};
+use ferrolink_blocks::{Block, BuildContext, KindInfo, Registry, SampleTime};
 
 use crate::diag::{one_of, Diagnostic, Diagnostics};
 use crate::overrides::{Override, Target};
@@ -21,7 +20,7 @@ pub struct Inst {
     /// Hierarchical id, e.g. `roll.smc`.
     pub path: String,
     /// Its kind.
-    pub kind: &'static KindInfo,
+    pub kind: KindInfo,
     /// The built block.
     pub block: Box<dyn Block>,
     /// File holding its entry.
@@ -94,6 +93,7 @@ struct Var {
 }
 
 struct Walker<'o> {
+    registry: &'o Registry,
     sources: Sources,
     overrides: &'o [Override],
     used: Vec<bool>,
@@ -106,13 +106,16 @@ struct Walker<'o> {
     set_params: Vec<(String, String)>,
 }
 
-/// Runs the pass on the parsed diagram `doc`. Subsystem files are read into `sources`.
+/// Runs the pass on the parsed diagram `doc`, building every block through a kind of
+/// `registry`. Subsystem files are read into `sources`.
 pub fn instantiate(
+    registry: &Registry,
     sources: Sources,
     doc: Doc,
     overrides: &[Override],
 ) -> (Sources, Result<Instantiated, Diagnostics>) {
     let mut w = Walker {
+        registry,
         sources,
         overrides,
         used: vec![false; overrides.len()],
@@ -308,8 +311,15 @@ impl Walker<'_> {
     }
 
     /// Applies the `--set` overrides of block `path` to `params`; returns the overrides
-    /// that applied, by parameter name.
-    fn block_overrides(&mut self, path: &str, params: &mut Value) -> Vec<(String, String)> {
+    /// that applied, by the parameter path they set. A name that is not a parameter of
+    /// `kind` but a key of its [`KindInfo::set_into`] mapping (an `expression` block's
+    /// `constants`) sets that entry.
+    fn block_overrides(
+        &mut self,
+        path: &str,
+        kind: Option<&KindInfo>,
+        params: &mut Value,
+    ) -> Vec<(Vec<PathSeg>, String)> {
         let mut applied = Vec::new();
         for (i, o) in self.overrides.iter().enumerate() {
             if let Target::Block { path: p, param } = &o.target {
@@ -318,8 +328,22 @@ impl Walker<'_> {
                     if !params.is_mapping() {
                         *params = Value::Mapping(Mapping::new());
                     }
-                    params[param.as_str()] = o.value.clone();
-                    applied.push((param.clone(), o.arg.clone()));
+                    let nested = kind.and_then(|k| {
+                        let own = (k.params)().iter().any(|d| d.name == param);
+                        let into = k.set_into?;
+                        let has = params.get(into)?.as_mapping()?.contains_key(param.as_str());
+                        (!own && has).then_some(into)
+                    });
+                    match nested {
+                        Some(into) => {
+                            params[into][param.as_str()] = o.value.clone();
+                            applied.push((vec![key(into), key(param)], o.arg.clone()));
+                        }
+                        None => {
+                            params[param.as_str()] = o.value.clone();
+                            applied.push((vec![key(param)], o.arg.clone()));
+                        }
+                    }
                 }
             }
         }
@@ -334,17 +358,25 @@ impl Walker<'_> {
             ppath.push(key("params"));
             let errors_before = self.errors.len();
             let mut params = self.substitute(&entry.params, vars, doc.file, &mut ppath.clone());
-            let overridden = self.block_overrides(&path, &mut params);
+            let kind = self.registry.find(&entry.kind).copied();
+            let overridden = self.block_overrides(&path, kind.as_ref(), &mut params);
             if self.errors.len() > errors_before {
                 // An unresolved `$name` is already reported; building would only repeat it.
                 continue;
             }
             if entry.kind == "subsystem" {
+                let overridden: Vec<(String, String)> = overridden
+                    .into_iter()
+                    .filter_map(|(p, arg)| match p.as_slice() {
+                        [PathSeg::Key(k)] => Some((k.clone(), arg)),
+                        _ => None,
+                    })
+                    .collect();
                 self.expand_subsystem(doc, entry, &path, params, &overridden, stack);
                 continue;
             }
-            let Some(kind) = find_kind(&entry.kind) else {
-                let names = kind_names();
+            let Some(kind) = kind else {
+                let names = self.registry.names();
                 let mut kp = bpath.clone();
                 kp.push(key("kind"));
                 let d = Diagnostic::at(
@@ -399,10 +431,7 @@ impl Walker<'_> {
                 Err(e) => {
                     let what = format!("parameter of `{}` (kind `{}`)", path, entry.kind);
                     let field = format_path(&e.field);
-                    let d = match overridden
-                        .iter()
-                        .find(|(p, _)| e.field.first() == Some(&key(p)))
-                    {
+                    let d = match overridden.iter().find(|(p, _)| e.field.starts_with(p)) {
                         Some((_, arg)) => match unknown_field(&e.message) {
                             Some((name, expected)) => Diagnostic::on_command_line(
                                 arg,
@@ -422,6 +451,18 @@ impl Walker<'_> {
                                 format!("{what} `{field}`: {}", plain_types(&e.message)),
                             ),
                         },
+                        None if e.span.is_some() => {
+                            let mut fp = ppath.clone();
+                            fp.extend(e.field.iter().cloned());
+                            let span = e.span.clone().unwrap_or_default();
+                            Diagnostic::in_string(
+                                &self.sources,
+                                doc.file,
+                                &fp,
+                                span,
+                                format!("{what} `{field}`: {}", e.message),
+                            )
+                        }
                         None => {
                             let mut fp = ppath.clone();
                             fp.extend(e.field.iter().cloned());
@@ -453,6 +494,10 @@ impl Walker<'_> {
                     };
                     let names: Vec<String> =
                         (kind.params)().iter().map(|p| p.name.to_string()).collect();
+                    let d = match &e.help {
+                        Some(h) => d.help(h),
+                        None => d,
+                    };
                     let d = if e.message.starts_with("unknown field") {
                         d.help(format!("`ferrolink blocks {}` documents them", entry.kind))
                     } else if e.field.is_empty() {

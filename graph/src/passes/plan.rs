@@ -30,6 +30,9 @@ pub struct PlannedBlock {
     pub path: String,
     /// Kind name.
     pub kind: &'static str,
+    /// Fills in a kind's defaults: its registry entry's `resolve` (the registry the
+    /// diagram was compiled with may hold a user's kinds).
+    pub resolve: fn(&serde_yaml::Value) -> Result<serde_yaml::Value, ferrolink_blocks::ParamError>,
     /// The block.
     pub block: Box<dyn Block>,
     /// When it is evaluated.
@@ -211,6 +214,7 @@ pub fn plan(
             key: rng::key(w.sim.seed, &inst.path),
             path: inst.path,
             kind: inst.kind.name,
+            resolve: inst.kind.resolve,
             block: inst.block,
             rate,
             outputs,

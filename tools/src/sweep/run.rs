@@ -148,7 +148,7 @@ fn simulate(job: &Job, opts: &Options) -> CaseOutcome {
         Ok(o) => o,
         Err(d) => return CaseOutcome::Error(d.to_string()),
     };
-    let plan = match ferrolink_graph::compile_file(opts.file, &overrides) {
+    let plan = match crate::compiler().file(opts.file, &overrides) {
         Ok(p) => p,
         Err(e) => return CaseOutcome::Error(e.to_string()),
     };
