@@ -230,7 +230,16 @@ pub fn build<B: FromParams>(
     Ok(Box::new(B::from_params(p, cx)?))
 }
 
+/// A parameter's default as YAML, for [`ParamDoc::default`] (the [`block_params!`]
+/// expansion calls it, so a user's crate needs `serde` but not `serde_yaml`).
+pub fn to_yaml<T: Serialize>(value: &T) -> serde_yaml::Value {
+    serde_yaml::to_value(value).unwrap_or(serde_yaml::Value::Null)
+}
+
 /// Declares a kind's parameter struct with a default, a unit and a doc line per field.
+///
+/// The struct derives serde's `Deserialize` and `Serialize`, so a crate that uses the
+/// macro depends on `serde` with its `derive` feature.
 ///
 /// ```
 /// use ferrolink_blocks::block_params;
@@ -284,8 +293,7 @@ macro_rules! block_params {
                         name: stringify!($field),
                         unit: $unit,
                         doc: concat!($($doc, "\n"),*).trim_ascii(),
-                        default: ::serde_yaml::to_value(&d.$field)
-                            .unwrap_or(::serde_yaml::Value::Null),
+                        default: $crate::params::to_yaml(&d.$field),
                     },
                 )*]
             }

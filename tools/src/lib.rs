@@ -353,3 +353,18 @@ fn default_sigpipe() {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }
+
+#[cfg(test)]
+mod registry_tests {
+    use super::*;
+
+    #[test]
+    fn a_taken_kind_name_stops_the_tool_at_start_up() {
+        let gain = *Registry::library().find("gain").unwrap();
+        let code = main_with(&[gain]);
+        assert_eq!(
+            format!("{code:?}"),
+            format!("{:?}", ExitCode::from(DIAGRAM_ERROR))
+        );
+    }
+}
