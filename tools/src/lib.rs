@@ -42,6 +42,11 @@ use std::sync::RwLock;
 use clap::{Parser, Subcommand};
 use ferrolink_blocks::{KindInfo, Registry};
 
+/// The graph crate, for the expansion of [`kernel!`] in a user's crate.
+#[doc(hidden)]
+pub use ferrolink_graph as __graph;
+pub use kernels::{run_on, Simulated, UserKernel};
+
 /// Block-diagram simulation from YAML files.
 #[derive(Parser)]
 #[command(name = "ferrolink", version, about, long_about = None)]
@@ -218,6 +223,15 @@ pub fn main_with(kinds: &[KindInfo]) -> ExitCode {
     }
 }
 
+/// The `ferrolink` tool with the library's kinds, `kinds` of the caller's own, and
+/// compiled kernels of the caller's diagrams (made with [`kernel!`] from `codegen`
+/// output): `run`, `sweep` and `rerun` of a diagram of one of their structures use it.
+pub fn main_with_kernels(kinds: &[KindInfo], kernels: &[UserKernel]) -> ExitCode {
+    *USER_KERNELS.write().unwrap_or_else(|e| e.into_inner()) =
+        Box::leak(kernels.to_vec().into_boxed_slice());
+    main_with(kinds)
+}
+
 /// The `ferrolink` tool with the kinds of `registry`, parsing the process's arguments.
 pub fn main_with_registry(registry: Registry) -> ExitCode {
     default_sigpipe();
@@ -315,6 +329,13 @@ static REGISTRY: RwLock<Option<&'static Registry>> = RwLock::new(None);
 fn set_registry(registry: Registry) {
     let leaked: &'static Registry = Box::leak(Box::new(registry));
     *REGISTRY.write().unwrap_or_else(|e| e.into_inner()) = Some(leaked);
+}
+
+/// The user's compiled kernels (see [`main_with_kernels`]).
+static USER_KERNELS: RwLock<&'static [UserKernel]> = RwLock::new(&[]);
+
+fn user_kernels() -> &'static [UserKernel] {
+    *USER_KERNELS.read().unwrap_or_else(|e| e.into_inner())
 }
 
 /// The kinds the commands know (see [`main_with`]).

@@ -218,7 +218,10 @@ mod tests {
     fn control_law_at_a_hand_picked_point() {
         let mut h = harness("{ k1: 2, k2: 3, k3: 4, c1: 5, alpha: 6, beta: 7, ks: 8, phi: 0.5 }");
         h.set_state(&[0.25]);
-        for (name, v) in IN.iter().zip([0.3, -0.2, 0.1, 0.05, 0.4, -0.6, 0.02, 0.01, 0.3, -0.1, 1.5]) {
+        for (name, v) in IN
+            .iter()
+            .zip([0.3, -0.2, 0.1, 0.05, 0.4, -0.6, 0.02, 0.01, 0.3, -0.1, 1.5])
+        {
             h.set_input(name, &[v]);
         }
         let s: f64 = 5.0 * (0.3 - 0.1 - 0.02) + (-0.2 - 0.05 - 0.01);
@@ -262,8 +265,15 @@ mod tests {
 
     #[test]
     fn rejects_bad_parameters_by_field() {
-        let bad = |yaml: &str| Harness::of_type::<SuperTwisting>(yaml, &BuildContext::default()).err().unwrap();
-        assert_eq!(bad("{ alpha: 0 }").field, vec![PathSeg::Key("alpha".into())]);
+        let bad = |yaml: &str| {
+            Harness::of_type::<SuperTwisting>(yaml, &BuildContext::default())
+                .err()
+                .unwrap()
+        };
+        assert_eq!(
+            bad("{ alpha: 0 }").field,
+            vec![PathSeg::Key("alpha".into())]
+        );
         assert_eq!(bad("{ phi: -1 }").field, vec![PathSeg::Key("phi".into())]);
         assert_eq!(bad("{ ks: .nan }").field, vec![PathSeg::Key("ks".into())]);
         assert!(bad("{ gain: 1 }").message.contains("unknown field `gain`"));
@@ -271,7 +281,10 @@ mod tests {
 
     #[test]
     fn its_name_collides_with_no_library_kind() {
-        let reg = ferrolink_blocks::Registry::library().clone().with(crate::KINDS).unwrap();
+        let reg = ferrolink_blocks::Registry::library()
+            .clone()
+            .with(crate::KINDS)
+            .unwrap();
         assert!(reg.find("super_twisting").is_some());
         assert!(reg.with(crate::KINDS).is_err());
     }
