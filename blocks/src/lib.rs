@@ -12,6 +12,7 @@
 
 pub mod check;
 pub mod contract;
+pub mod expr;
 pub mod harness;
 pub mod library;
 pub mod params;

@@ -1,0 +1,186 @@
+//! Lowers a resolved tree to bytecode: folds constant subtrees, fuses leaf operands into
+//! the instructions, and computes the stack the program needs.
+
+use std::ops::Range;
+
+use super::check::{Fn1, Node, NodeKind};
+use super::eval::{bin, un, Op};
+use super::parser::BinOp;
+use super::{ExprError, MAX_STACK};
+
+/// Replaces every subtree without inputs, states or time by its value, computed with
+/// the evaluator's own arithmetic. A constant `if` condition keeps only its branch.
+pub(crate) fn fold(n: Node) -> Node {
+    let span = n.span;
+    let kind = match n.kind {
+        NodeKind::Un(f, a) => {
+            let a = fold(*a);
+            match a.kind {
+                NodeKind::Const(v) => NodeKind::Const(un(f, v)),
+                _ => NodeKind::Un(f, Box::new(a)),
+            }
+        }
+        NodeKind::Bin(op, a, b) => {
+            let (a, b) = (fold(*a), fold(*b));
+            match (&a.kind, &b.kind) {
+                (NodeKind::Const(x), NodeKind::Const(y)) => NodeKind::Const(bin(op, *x, *y)),
+                _ => NodeKind::Bin(op, Box::new(a), Box::new(b)),
+            }
+        }
+        NodeKind::If(c, a, b) => {
+            let c = fold(*c);
+            match c.kind {
+                // The evaluator's test: `Jz` takes the else branch exactly when c == 0.
+                NodeKind::Const(v) => return fold(if v == 0.0 { *b } else { *a }),
+                _ => NodeKind::If(Box::new(c), Box::new(fold(*a)), Box::new(fold(*b))),
+            }
+        }
+        k => k,
+    };
+    Node { kind, span }
+}
+
+/// A leaf operand.
+#[derive(Clone, Copy)]
+enum Leaf {
+    C(f64),
+    I(u32),
+    S(u32),
+    T,
+}
+
+fn leaf(n: &Node) -> Option<Leaf> {
+    match n.kind {
+        NodeKind::Const(c) => Some(Leaf::C(c)),
+        // Offsets fit in u32: a block's input and state vectors are far smaller.
+        NodeKind::Input { offset, .. } => Some(Leaf::I(offset as u32)),
+        NodeKind::State(i) => Some(Leaf::S(i as u32)),
+        NodeKind::Time => Some(Leaf::T),
+        _ => None,
+    }
+}
+
+/// The emitted program and the most values it holds on the stack at once.
+pub(crate) struct Emitted {
+    pub ops: Vec<Op>,
+    pub depth: usize,
+}
+
+/// Emits the program computing `n` into the accumulator.
+pub(crate) fn emit(n: &Node) -> Result<Emitted, ExprError> {
+    let mut e = Emitter {
+        ops: Vec::new(),
+        sp: 0,
+        depth: 0,
+    };
+    e.node(n, false)?;
+    debug_assert_eq!(e.sp, 0);
+    Ok(Emitted {
+        ops: e.ops,
+        depth: e.depth,
+    })
+}
+
+struct Emitter {
+    ops: Vec<Op>,
+    /// Values on the stack at this point of the program.
+    sp: usize,
+    depth: usize,
+}
+
+impl Emitter {
+    /// Emits `n` into the accumulator. With `save` the accumulator holds a live value:
+    /// it is pushed by the first instruction of `n`, which is always a leaf load (the
+    /// push is fused into it), so the stack ends one deeper.
+    fn node(&mut self, n: &Node, save: bool) -> Result<(), ExprError> {
+        if let Some(l) = leaf(n) {
+            if save {
+                self.sp += 1;
+                self.depth = self.depth.max(self.sp);
+            }
+            self.ops.push(match (save, l) {
+                (false, Leaf::C(c)) => Op::LoadC(c),
+                (false, Leaf::I(i)) => Op::LoadI(i),
+                (false, Leaf::S(i)) => Op::LoadS(i),
+                (false, Leaf::T) => Op::LoadT,
+                (true, Leaf::C(c)) => Op::PushC(c),
+                (true, Leaf::I(i)) => Op::PushI(i),
+                (true, Leaf::S(i)) => Op::PushS(i),
+                (true, Leaf::T) => Op::PushT,
+            });
+            return Ok(());
+        }
+        match &n.kind {
+            NodeKind::Un(f, a) => {
+                self.node(a, save)?;
+                self.ops
+                    .push(if *f == Fn1::Neg { Op::Neg } else { Op::Un(*f) });
+            }
+            NodeKind::Bin(op, a, b) => {
+                // `+` and `*` are exactly commutative in IEEE 754, so a leaf left operand
+                // may become the fused right one: `k*(a - b)` as `(a - b)*k`.
+                let (a, b) = match op {
+                    BinOp::Add | BinOp::Mul if leaf(a).is_some() && leaf(b).is_none() => (b, a),
+                    _ => (a, b),
+                };
+                self.node(a, save)?;
+                match leaf(b) {
+                    Some(l) => self.ops.push(fused(*op, l)),
+                    None => {
+                        // Every push of the program is made here (a `save` passed down
+                        // starts at a right operand), so this is the one depth check.
+                        if self.sp + 1 > MAX_STACK {
+                            return Err(too_deep(b.span.clone()));
+                        }
+                        self.node(b, true)?;
+                        self.sp -= 1;
+                        self.ops.push(Op::Bin(*op));
+                    }
+                }
+            }
+            NodeKind::If(c, a, b) => {
+                self.node(c, save)?;
+                let jz = self.ops.len();
+                self.ops.push(Op::Jz(0));
+                // The condition is consumed by `Jz`: each branch starts afresh.
+                self.node(a, false)?;
+                let jmp = self.ops.len();
+                self.ops.push(Op::Jmp(0));
+                self.ops[jz] = Op::Jz(self.ops.len() as u32);
+                self.node(b, false)?;
+                self.ops[jmp] = Op::Jmp(self.ops.len() as u32);
+            }
+            _ => unreachable!("leaves are handled above"),
+        }
+        Ok(())
+    }
+}
+
+fn too_deep(span: Range<usize>) -> ExprError {
+    ExprError::new(
+        span,
+        format!("expression too deep for the evaluator (more than {MAX_STACK} pending values)"),
+    )
+    .with_help("reorder it so the deeper operand comes first, or split it")
+}
+
+fn fused(op: BinOp, l: Leaf) -> Op {
+    match (op, l) {
+        (BinOp::Add, Leaf::C(c)) => Op::AddC(c),
+        (BinOp::Sub, Leaf::C(c)) => Op::SubC(c),
+        (BinOp::Mul, Leaf::C(c)) => Op::MulC(c),
+        (BinOp::Div, Leaf::C(c)) => Op::DivC(c),
+        (BinOp::Add, Leaf::I(i)) => Op::AddI(i),
+        (BinOp::Sub, Leaf::I(i)) => Op::SubI(i),
+        (BinOp::Mul, Leaf::I(i)) => Op::MulI(i),
+        (BinOp::Div, Leaf::I(i)) => Op::DivI(i),
+        (BinOp::Add, Leaf::S(i)) => Op::AddS(i),
+        (BinOp::Sub, Leaf::S(i)) => Op::SubS(i),
+        (BinOp::Mul, Leaf::S(i)) => Op::MulS(i),
+        (BinOp::Div, Leaf::S(i)) => Op::DivS(i),
+        (op, Leaf::C(c)) => Op::BinC(op, c),
+        (op, Leaf::I(i)) => Op::BinI(op, i),
+        (op, Leaf::S(i)) => Op::BinS(op, i),
+        (op, Leaf::T) => Op::BinT(op),
+    }
+}

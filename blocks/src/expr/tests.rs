@@ -1,0 +1,373 @@
+//! Tests of the whole pipeline: values bit for bit against Rust's `f64`, reads, errors
+//! with their spans, and a fuzz run that no input makes panic.
+
+use super::*;
+
+const U: [f64; 5] = [0.3, -1.7, 10.0, 20.0, 30.0];
+const X: [f64; 2] = [0.25, -4.0];
+const T: f64 = 0.9;
+
+/// Inputs `a`, `b` (scalars), `v` (3 elements), constant `k`, states `x0`, `x1`.
+fn scope() -> Scope {
+    let mut s = Scope::new();
+    let input = |port, offset, width| Symbol::Input {
+        port,
+        offset,
+        width,
+    };
+    s.declare("a", input(0, 0, 1)).unwrap();
+    s.declare("b", input(1, 1, 1)).unwrap();
+    s.declare("v", input(2, 2, 3)).unwrap();
+    s.declare("k", Symbol::Constant(2.5)).unwrap();
+    s.declare("x0", Symbol::State(0)).unwrap();
+    s.declare("x1", Symbol::State(1)).unwrap();
+    s
+}
+
+fn ev(src: &str) -> f64 {
+    compile(src, &scope())
+        .unwrap_or_else(|e| panic!("{src}: {e}"))
+        .eval(&U, &X, T)
+}
+
+fn err(src: &str) -> ExprError {
+    compile(src, &scope()).unwrap_err()
+}
+
+#[track_caller]
+fn same(src: &str, want: f64) {
+    let got = ev(src);
+    assert!(
+        got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+        "{src}: got {got:e}, want {want:e}"
+    );
+}
+
+#[test]
+fn every_operator_and_function_matches_rust_bit_for_bit() {
+    let (a, b, k) = (U[0], U[1], 2.5f64);
+    let (x0, x1) = (X[0], X[1]);
+    same("a + b", a + b);
+    same("a - b", a - b);
+    same("a * b", a * b);
+    same("a / b", a / b);
+    same("a ^ b", a.powf(b));
+    same("b ^ 0.5", b.powf(0.5));
+    same("a ^ 2", a * a);
+    same("b ^ 3", b * b * b);
+    same("a ^ 4", a.powf(4.0));
+    same("-a ^ 2", -(a * a));
+    same("2 ^ 3 ^ 2", 2f64.powf(9.0));
+    same("-a", -a);
+    same("k*a - 1e-3", k * a - 1e-3);
+    same("sin(a)", a.sin());
+    same("cos(a)", a.cos());
+    same("tan(a)", a.tan());
+    same("asin(a)", a.asin());
+    same("acos(a)", a.acos());
+    same("asin(b)", f64::NAN);
+    same("atan(b)", b.atan());
+    same("atan2(a, b)", a.atan2(b));
+    same("sinh(b)", b.sinh());
+    same("cosh(b)", b.cosh());
+    same("tanh(b)", b.tanh());
+    same("exp(b)", b.exp());
+    same("ln(a)", a.ln());
+    same("log10(a)", a.log10());
+    same("sqrt(a)", a.sqrt());
+    same("abs(b)", b.abs());
+    same("sign(b)", -1.0);
+    same("sign(a)", 1.0);
+    same("sign(a - a)", 0.0);
+    same("sign(sqrt(b))", f64::NAN);
+    same("floor(b)", b.floor());
+    same("ceil(b)", b.ceil());
+    same("round(2.5)", 3.0);
+    same("round(-2.5)", -3.0);
+    same("hypot(a, b)", a.hypot(b));
+    same("min(a, b)", a.min(b));
+    same("max(a, b, x0, x1)", a.max(b).max(x0).max(x1));
+    same("min(sqrt(b), a)", a);
+    same("clamp(b, -1, 1)", b.clamp(-1.0, 1.0));
+    same("clamp(a, -1, 1)", a.clamp(-1.0, 1.0));
+    same("clamp(a, 1, -1)", -1.0);
+    same("clamp(sqrt(b), -1, 1)", f64::NAN);
+    same("sat(b, 1)", -1.0);
+    same("sat(a, x0)", 0.25);
+    same("sat(v[1], k)", 2.5);
+    same("pi", std::f64::consts::PI);
+    same("t", T);
+    same("x0 * x1 + t", x0 * x1 + T);
+    same("a*(b - x0)/k", a * (b - x0) / k);
+    same("k*(a - b)", (a - b) * k);
+    same("(a + b)*(a - b)", (a + b) * (a - b));
+    same("a - (b - (x0 - (x1 - t)))", a - (b - (x0 - (x1 - T))));
+}
+
+#[test]
+fn comparisons_and_if() {
+    for (src, want) in [
+        ("a < b", 0.0),
+        ("b < a", 1.0),
+        ("a <= a", 1.0),
+        ("a > b", 1.0),
+        ("b >= a", 0.0),
+        ("a == a", 1.0),
+        ("a != a", 0.0),
+        ("a != b", 1.0),
+        ("sqrt(b) == sqrt(b)", 0.0),
+        ("sqrt(b) != 1", 1.0),
+        ("sqrt(b) < 1", 0.0),
+        ("if(a > b, 1, 2)", 1.0),
+        ("if(a < b, 1, 2)", 2.0),
+        ("if(0, sqrt(b), 7)", 7.0),
+        // The unused branch's NaN does not reach the result.
+        ("if(a > 0, a, sqrt(b))", 0.3),
+        ("if(a < 0, sqrt(b), a)", 0.3),
+        // A NaN condition is != 0: the first branch.
+        ("if(sqrt(b), 1, 2)", 1.0),
+        ("1 + if(a, 2, 3) * 4", 9.0),
+        ("a * if(b > 0, 1, if(x0 > 0, 10, 100))", 0.3 * 10.0),
+        ("(a < b) + (a > b) * 2", 2.0),
+    ] {
+        same(src, want);
+    }
+}
+
+#[test]
+fn element_access_and_reads() {
+    same("v[0] + v[2]", 10.0 + 30.0);
+    same("a[0]", 0.3);
+    let p = compile("v[1]*a + k", &scope()).unwrap();
+    assert_eq!(p.inputs_read(), &[0, 2]);
+    assert!(!p.reads_time());
+    assert!(p.states_read().is_empty());
+    let p = compile("x1 + t*b", &scope()).unwrap();
+    assert_eq!((p.inputs_read(), p.states_read()), (&[1][..], &[1][..]));
+    assert!(p.reads_time());
+    // A constant condition keeps only its branch, and reads only what that reads.
+    let p = compile("if(k > 2, a, b)", &scope()).unwrap();
+    assert_eq!(p.inputs_read(), &[0]);
+}
+
+#[test]
+fn constants_fold_to_the_bits_of_unfolded_evaluation() {
+    let p = compile("2^0.5*k + sin(pi/3) - k^3", &scope()).unwrap();
+    assert_eq!(p.len(), 1);
+    let want = 2f64.powf(0.5) * 2.5 + (std::f64::consts::PI / 3.0).sin() - 2.5 * 2.5 * 2.5;
+    assert_eq!(p.constant().map(f64::to_bits), Some(want.to_bits()));
+    // The same arithmetic on an input (not folded) gives the same bits.
+    let mut s = Scope::new();
+    s.declare(
+        "k",
+        Symbol::Input {
+            port: 0,
+            offset: 0,
+            width: 1,
+        },
+    )
+    .unwrap();
+    let q = compile("2^0.5*k + sin(pi/3) - k^3", &s).unwrap();
+    assert!(q.len() > 1);
+    assert_eq!(q.eval(&[2.5], &[], 0.0).to_bits(), want.to_bits());
+}
+
+#[test]
+fn leaves_are_fused_into_instructions() {
+    // kp*e + ki*xi + kd*(e - xf)/tf: ten instructions, one pending value at most.
+    let mut s = scope();
+    for (n, v) in [("kp", 1.0), ("ki", 2.0), ("kd", 3.0), ("tf", 4.0)] {
+        s.declare(n, Symbol::Constant(v)).unwrap();
+    }
+    let p = compile("kp*a + ki*x0 + kd*(a - x1)/tf", &s).unwrap();
+    assert_eq!(p.len(), 10);
+    assert_eq!(p.stack_depth(), 1);
+    let want = 1.0 * U[0] + 2.0 * X[0] + (U[0] - X[1]) * 3.0 / 4.0;
+    assert_eq!(p.eval(&U, &X, T).to_bits(), want.to_bits());
+}
+
+#[test]
+fn errors_name_the_place_and_suggest() {
+    for (src, span, msg, help) in [
+        (
+            "sinn(a)",
+            0..4,
+            "unknown function `sinn`",
+            Some("did you mean `sin`?"),
+        ),
+        (
+            "2*aa + 1",
+            2..4,
+            "unknown name `aa`",
+            Some("did you mean `a`?"),
+        ),
+        ("2*tt", 2..4, "unknown name `tt`", Some("did you mean `t`?")),
+        (
+            "zzzzzz",
+            0..6,
+            "unknown name",
+            Some("the names in scope are a, b, v, k, x0, x1, t, pi"),
+        ),
+        ("frob(a)", 0..4, "unknown function", None),
+        ("k(a + b)", 0..1, "is a constant, not a function", None),
+        (
+            "sin + 1",
+            0..3,
+            "`sin` is a function",
+            Some("call it: `sin(x)`"),
+        ),
+        ("atan2(a)", 0..8, "`atan2` takes 2 arguments, got 1", None),
+        ("sin(a, b)", 0..9, "`sin` takes 1 argument, got 2", None),
+        ("min(a)", 0..6, "takes 2 or more arguments", None),
+        ("if(a, b)", 0..8, "takes 3 arguments", None),
+        (
+            "1 + v",
+            4..5,
+            "a vector of 3 elements",
+            Some("use one element: `v[0]` .. `v[2]`"),
+        ),
+        ("v[3]", 2..3, "index 3 is out of range", None),
+        ("v[1.5]", 2..5, "whole number", None),
+        ("v[-1]", 2..4, "whole number", None),
+        ("v[a]", 2..3, "written out", None),
+        ("k[0]", 0..1, "not a vector input", None),
+        ("t[0]", 0..1, "not a vector input", None),
+        ("a +", 3..3, "found the end", None),
+        ("(a", 0..1, "unclosed `(`", None),
+        ("a b", 2..3, "expected an operator", None),
+        ("", 0..0, "empty expression", None),
+    ] {
+        let e = err(src);
+        assert_eq!(e.span, span, "{src}: {e}");
+        assert!(e.message.contains(msg), "{src}: {}", e.message);
+        if let Some(h) = help {
+            assert_eq!(e.help.as_deref(), Some(h), "{src}");
+        }
+    }
+    assert!(err("frob(a)").help.unwrap().contains("sin, cos"));
+    // Too deep for the stack: 40 nested right operands that are not leaves.
+    let deep = format!("{}a{}", "a-(".repeat(40), ")".repeat(40));
+    let e = err(&deep);
+    assert!(e.message.contains("too deep for the evaluator"), "{e}");
+    assert!(e.span.end <= deep.len());
+}
+
+#[test]
+fn declaring_refuses_clashes_and_bad_names() {
+    let mut s = scope();
+    for name in ["a", "t", "pi", "sin", "if", "1x", "", "a b", "é"] {
+        assert!(s.declare(name, Symbol::Constant(1.0)).is_err(), "{name}");
+    }
+    assert!(s.declare("_ok2", Symbol::Constant(1.0)).is_ok());
+}
+
+/// SplitMix64: a deterministic stream of u64 for the fuzz test.
+struct Mix(u64);
+
+impl Mix {
+    fn next(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    fn below(&mut self, n: usize) -> usize {
+        (self.next() % n as u64) as usize
+    }
+}
+
+#[test]
+fn fuzz_no_input_panics_and_every_span_is_on_the_string() {
+    const PIECES: &[&str] = &[
+        "a", "b", "v", "v[0]", "v[2]", "v[3]", "k", "x0", "x1", "t", "pi", "sin", "min", "max",
+        "if", "clamp", "sat", "atan2", "(", ")", "[", "]", ",", "+", "-", "*", "/", "^", "<", "<=",
+        "==", "!=", ">", ">=", "1", "2", "3", "0.5", "1e-3", "1e", ".", "é", "∂", " ", "2x", "**",
+        "=", "sinn", "q", "1e999", "0", "-", "(", ")",
+    ];
+    const VALID: &[&str] = &[
+        "k*a - k*b",
+        "if(a > b, sin(v[1]), -x0^2)",
+        "clamp(a*k, -1, 1) + sat(b, 2) - min(a, b, t)",
+        "atan2(x1, x0) * hypot(v[0], v[2]) / (1 + exp(-t))",
+        "(a < b) * 3 + (a >= 1e-3) - round(2.5)^0.5",
+    ];
+    let mut rng = Mix(0x5EED);
+    let scope = scope();
+    let (mut ok, mut failed) = (0, 0);
+    for case in 0..6000 {
+        let src: String = match case % 3 {
+            0 => (0..1 + rng.below(16))
+                .map(|_| PIECES[rng.below(PIECES.len())])
+                .collect(),
+            1 => {
+                let mut s: Vec<char> = VALID[rng.below(VALID.len())].chars().collect();
+                for _ in 0..rng.below(3) {
+                    let at = rng.below(s.len() + 1);
+                    match rng.below(3) {
+                        0 if at < s.len() => {
+                            s.remove(at);
+                        }
+                        1 => s
+                            .splice(at..at, PIECES[rng.below(PIECES.len())].chars())
+                            .for_each(drop),
+                        _ if at < s.len() => {
+                            let other = rng.below(s.len());
+                            s.swap(at, other)
+                        }
+                        _ => {}
+                    }
+                }
+                s.into_iter().collect()
+            }
+            _ => (0..rng.below(24))
+                .map(|_| {
+                    let c = b" ()[],+-*/^<>=!.e0123456789abvktxs_"[rng.below(35)] as char;
+                    if rng.below(20) == 0 {
+                        'π'
+                    } else {
+                        c
+                    }
+                })
+                .collect(),
+        };
+        match compile(&src, &scope) {
+            Ok(p) => {
+                ok += 1;
+                let y = p.eval(&U, &X, T);
+                // Unread inputs and states do not matter: poison them and compare.
+                let mut u = U;
+                let mut x = X;
+                let port_of = [0, 1, 2, 2, 2];
+                for (i, e) in u.iter_mut().enumerate() {
+                    if !p.inputs_read().contains(&port_of[i]) {
+                        *e = f64::NAN;
+                    }
+                }
+                for (i, e) in x.iter_mut().enumerate() {
+                    if !p.states_read().contains(&i) {
+                        *e = f64::NAN;
+                    }
+                }
+                let t = if p.reads_time() { T } else { f64::NAN };
+                let y2 = p.eval(&u, &x, t);
+                assert!(
+                    y.to_bits() == y2.to_bits() || (y.is_nan() && y2.is_nan()),
+                    "{src}"
+                );
+            }
+            Err(e) => {
+                failed += 1;
+                let s = &e.span;
+                assert!(s.start <= s.end && s.end <= src.len(), "{src:?}: {e}");
+                assert!(
+                    src.is_char_boundary(s.start) && src.is_char_boundary(s.end),
+                    "{src:?}: {e}"
+                );
+                assert!(!e.message.is_empty());
+            }
+        }
+    }
+    // The generator must exercise both paths.
+    assert!(ok > 300 && failed > 300, "ok {ok}, failed {failed}");
+}
