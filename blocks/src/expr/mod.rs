@@ -79,6 +79,7 @@ mod eval;
 mod lexer;
 mod parser;
 
+pub(crate) use check::did_you_mean;
 pub use check::{function_names, is_identifier, Scope, Symbol};
 
 use eval::{run, Op};
