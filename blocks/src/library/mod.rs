@@ -13,6 +13,7 @@ pub mod nonlinear;
 pub mod paper;
 pub mod routing;
 pub mod sensors;
+pub mod shared;
 pub mod sources;
 pub mod subsystem;
 pub mod tables;

@@ -2,9 +2,8 @@
 
 use nalgebra::DMatrix;
 
-use crate::check;
 use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, SampleTime, State};
-use crate::library::dynamics::continuous_only;
+use crate::library::shared::{abcd, continuous_only};
 use crate::params::{BuildContext, FromParams, ParamError};
 use crate::registry::KindInfo;
 
@@ -68,66 +67,13 @@ impl FromParams for StateSpace {
     type Params = StateSpaceParams;
 
     fn from_params(p: StateSpaceParams, cx: &BuildContext) -> Result<Self, ParamError> {
-        let a = check::matrix("A", &p.A)?;
-        let b = check::matrix("B", &p.B)?;
-        let c = check::matrix("C", &p.C)?;
-        let d = check::matrix("D", &p.D)?;
-        let n = a.nrows();
-        check::shape("A", &a, n, n, "square: one row and one column per state")?;
-        let (m, p_out) = if n == 0 {
-            for (field, mat) in [("B", &b), ("C", &c)] {
-                if !mat.is_empty() {
-                    return Err(ParamError::new(
-                        field,
-                        "must be [] when A is [] (no states: the block is y = D·u)",
-                    ));
-                }
-            }
-            if d.is_empty() {
-                return Err(ParamError::new(
-                    "D",
-                    "must have at least one row and one column when A is [] \
-                     (its shape sets the output and input widths)",
-                ));
-            }
-            (d.ncols(), d.nrows())
-        } else {
-            if b.ncols() == 0 {
-                return Err(ParamError::new(
-                    "B",
-                    format!(
-                        "must have {n} rows (as many as A) and one column per input, got {}x0",
-                        b.nrows()
-                    ),
-                ));
-            }
-            check::shape("B", &b, n, b.ncols(), "B must have as many rows as A")?;
-            if c.nrows() == 0 {
-                return Err(ParamError::new(
-                    "C",
-                    format!(
-                        "must have one row per output and {n} columns (as many as A), got 0x{}",
-                        c.ncols()
-                    ),
-                ));
-            }
-            check::shape("C", &c, c.nrows(), n, "C must have as many columns as A")?;
-            (b.ncols(), c.nrows())
-        };
-        check::shape("D", &d, p_out, m, "rows of C by columns of B")?;
-        let x0 = if p.x0.is_empty() {
-            vec![0.0; n]
-        } else {
-            check::length("x0", &p.x0, n)?;
-            check::all_finite("x0", &p.x0)?;
-            p.x0
-        };
+        let sys = abcd(&p.A, &p.B, &p.C, &p.D, &p.x0)?;
+        let (n, m, p_out, feedthrough) = (sys.n(), sys.m, sys.p, sys.feedthrough);
         let st = if n == 0 {
             cx.sample_time_or(SampleTime::Continuous)
         } else {
             continuous_only(cx, "state_space")?
         };
-        let feedthrough = d.iter().any(|&v| v != 0.0);
         let mut spec = BlockSpec::new()
             .input("u", m)
             .output("y", p_out)
@@ -138,11 +84,11 @@ impl FromParams for StateSpace {
         }
         Ok(StateSpace {
             spec,
-            a,
-            b,
-            c,
-            d,
-            x0,
+            a: sys.a,
+            b: sys.b,
+            c: sys.c,
+            d: sys.d,
+            x0: sys.x0,
             feedthrough,
         })
     }

@@ -1,8 +1,7 @@
 //! The `transfer_function` block: a SISO rational transfer function `num(s)/den(s)`.
 
-use crate::check;
 use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, SampleTime, State};
-use crate::library::dynamics::continuous_only;
+use crate::library::shared::{canonical_form, continuous_only, Canonical};
 use crate::params::{BuildContext, FromParams, ParamError};
 use crate::registry::KindInfo;
 
@@ -63,46 +62,8 @@ impl FromParams for TransferFunction {
     type Params = TransferFunctionParams;
 
     fn from_params(p: TransferFunctionParams, cx: &BuildContext) -> Result<Self, ParamError> {
-        if p.num.is_empty() {
-            return Err(ParamError::new("num", "must have at least one coefficient"));
-        }
-        if p.den.is_empty() {
-            return Err(ParamError::new("den", "must have at least one coefficient"));
-        }
-        check::all_finite("num", &p.num)?;
-        check::all_finite("den", &p.den)?;
-        if p.den[0] == 0.0 {
-            return Err(ParamError::at_index(
-                "den",
-                0,
-                "the leading coefficient must be non-zero (drop leading zeros)",
-            ));
-        }
-        let n = p.den.len() - 1;
-        // Leading zeros of num do not raise its degree; all-zero num is H = 0.
-        let lead = p
-            .num
-            .iter()
-            .position(|&v| v != 0.0)
-            .unwrap_or(p.num.len() - 1);
-        let num = &p.num[lead..];
-        if num.len() - 1 > n {
-            return Err(ParamError::new(
-                "num",
-                format!(
-                    "has degree {} but den has degree {n}; the transfer function must be \
-                     proper (deg num <= deg den)",
-                    num.len() - 1
-                ),
-            ));
-        }
-        let d0 = p.den[0];
-        let a: Vec<f64> = p.den[1..].iter().map(|v| v / d0).collect();
-        // b padded on the left to n + 1 coefficients.
-        let mut b = vec![0.0; n + 1 - num.len()];
-        b.extend(num.iter().map(|v| v / d0));
-        let d = b[0];
-        let c: Vec<f64> = (0..n).map(|k| b[k + 1] - a[k] * d).collect();
+        let Canonical { a, c, d } = canonical_form(&p.num, &p.den)?;
+        let n = a.len();
         let st = if n == 0 {
             cx.sample_time_or(SampleTime::Continuous)
         } else {
