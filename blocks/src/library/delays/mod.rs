@@ -80,7 +80,7 @@ impl History {
     /// Appends sample `u`; `xd_next` holds a copy of the current state.
     #[inline]
     pub fn push(&self, xd_next: &mut [f64], u: &[f64]) {
-        let w = xd_next[0] as usize;
+        let w = xd_next[0] as usize % self.slots;
         let start = 2 + w * self.width;
         xd_next[start..start + self.width].copy_from_slice(u);
         xd_next[0] = ((w + 1) % self.slots) as f64;
