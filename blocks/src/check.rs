@@ -52,6 +52,42 @@ pub fn all_finite(field: &str, v: &[f64]) -> Result<(), ParamError> {
     }
 }
 
+/// Every element of the list at `path` (inside `params`) must be finite and greater
+/// than the one before; the error names the first offending element.
+pub fn strictly_increasing_at(path: &[PathSeg], v: &[f64]) -> Result<(), ParamError> {
+    let at = |i: usize, message: String| {
+        let mut field = path.to_vec();
+        field.push(PathSeg::Index(i));
+        Err(ParamError {
+            field,
+            message,
+            ..Default::default()
+        })
+    };
+    for (i, &x) in v.iter().enumerate() {
+        if !x.is_finite() {
+            return at(i, format!("must be finite, got {x}"));
+        }
+        if i > 0 && x <= v[i - 1] {
+            return at(
+                i,
+                format!(
+                    "must be greater than the element before it ({}), got {x}; \
+                     breakpoints must be strictly increasing",
+                    v[i - 1]
+                ),
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Every element of the list field `field` must be finite and greater than the one
+/// before (breakpoints); the error names the first offending element.
+pub fn strictly_increasing(field: &str, v: &[f64]) -> Result<(), ParamError> {
+    strictly_increasing_at(&[PathSeg::Key(field.into())], v)
+}
+
 /// `n` must be ≥ 1 (a port width, a count).
 pub fn at_least_one(field: &str, n: usize) -> Result<usize, ParamError> {
     if n >= 1 {
@@ -159,5 +195,13 @@ mod tests {
         assert!(hurwitz("A", &m).is_ok());
         let m = matrix("A", &[vec![0.0, 1.0], vec![50.0, 50.0]]).unwrap();
         assert!(hurwitz("A", &m).unwrap_err().message.contains("eigenvalue"));
+        assert!(strictly_increasing("bp", &[-1.0, 0.0, 2.5]).is_ok());
+        let e = strictly_increasing("bp", &[0.0, 1.0, 1.0, 0.5]).unwrap_err();
+        assert_eq!(e.field, vec![PathSeg::Key("bp".into()), PathSeg::Index(2)]);
+        assert!(e.message.contains("strictly increasing"), "{}", e.message);
+        let path = [PathSeg::Key("bp".into()), PathSeg::Index(1)];
+        let e = strictly_increasing_at(&path, &[0.0, f64::NAN]).unwrap_err();
+        assert_eq!(e.field.last(), Some(&PathSeg::Index(1)));
+        assert_eq!(e.field.len(), 3);
     }
 }

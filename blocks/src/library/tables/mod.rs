@@ -2,5 +2,7 @@
 
 use crate::registry::KindInfo;
 
+pub mod lookup_table;
+
 /// The kinds of this group.
-pub(crate) const KINDS: &[KindInfo] = &[];
+pub(crate) const KINDS: &[KindInfo] = &[lookup_table::KIND];
