@@ -12,6 +12,7 @@
 
 pub mod check;
 pub mod contract;
+pub mod data;
 pub mod harness;
 pub mod library;
 pub mod params;

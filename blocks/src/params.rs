@@ -10,8 +10,11 @@
 use serde::de::DeserializeOwned;
 use serde::Serialize;
 use std::fmt;
+use std::path::PathBuf;
+use std::sync::Arc;
 
 use crate::contract::{Block, SampleTime};
+use crate::data::{DataFile, DataLoader, LoadError, LoadPart, Table, TableRequest};
 
 /// One step of a path into a YAML value: a mapping key or a sequence index.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
@@ -155,7 +158,10 @@ pub trait Params: DeserializeOwned + Serialize + Default {
 }
 
 /// What a constructor may know beyond its parameters.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// `Clone` shares the data loader; equality compares it by identity (two contexts are
+/// equal when they would read files through the same loader).
+#[derive(Clone)]
 pub struct BuildContext {
     /// The diagram's base step in seconds.
     pub dt: f64,
@@ -163,6 +169,16 @@ pub struct BuildContext {
     pub sample_time: Option<SampleTime>,
     /// The block's hierarchical id, e.g. `roll.smc`.
     pub path: String,
+    /// The folder of the diagram file the block's entry is written in (a subsystem
+    /// file's folder for a block inside a subsystem): data file paths resolve here.
+    pub dir: PathBuf,
+    /// The same folder as messages show it: relative to the top diagram's folder, the
+    /// way subsystem files are shown, so `dir_shown.join(file)` names a data file in
+    /// messages and in the log's attachments.
+    pub dir_shown: PathBuf,
+    /// Reads data files through the compiler, which records them for the run's log;
+    /// `None` in a bare context (install one with [`BuildContext::with_loader`]).
+    pub loader: Option<Arc<dyn DataLoader>>,
 }
 
 impl Default for BuildContext {
@@ -171,7 +187,39 @@ impl Default for BuildContext {
             dt: 1e-3,
             sample_time: None,
             path: String::from("block"),
+            dir: PathBuf::from("."),
+            dir_shown: PathBuf::new(),
+            loader: None,
         }
+    }
+}
+
+impl fmt::Debug for BuildContext {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("BuildContext")
+            .field("dt", &self.dt)
+            .field("sample_time", &self.sample_time)
+            .field("path", &self.path)
+            .field("dir", &self.dir)
+            .field("dir_shown", &self.dir_shown)
+            .field("loader", &self.loader.as_ref().map(|_| "DataLoader"))
+            .finish()
+    }
+}
+
+impl PartialEq for BuildContext {
+    fn eq(&self, other: &Self) -> bool {
+        let same_loader = match (&self.loader, &other.loader) {
+            (None, None) => true,
+            (Some(a), Some(b)) => Arc::ptr_eq(a, b),
+            _ => false,
+        };
+        self.dt == other.dt
+            && self.sample_time == other.sample_time
+            && self.path == other.path
+            && self.dir == other.dir
+            && self.dir_shown == other.dir_shown
+            && same_loader
     }
 }
 
@@ -180,6 +228,39 @@ impl BuildContext {
     /// the diagram's choice if given, else `default`.
     pub fn sample_time_or(&self, default: SampleTime) -> SampleTime {
         self.sample_time.unwrap_or(default)
+    }
+
+    /// The same context reading data files through `loader`.
+    pub fn with_loader(mut self, loader: Arc<dyn DataLoader>) -> Self {
+        self.loader = Some(loader);
+        self
+    }
+
+    /// Loads the columns of `request` through the installed loader, which records the
+    /// file for the run's log.
+    pub fn load_table(&self, request: &TableRequest) -> Result<Table, LoadError> {
+        match &self.loader {
+            Some(l) => l.load_table(self, request),
+            None => Err(LoadError::new(
+                LoadPart::File,
+                format!(
+                    "cannot read `{}`: this build context has no data loader (the compiler \
+                     installs one; a test installs its own with `BuildContext::with_loader`)",
+                    request.file
+                ),
+            )),
+        }
+    }
+
+    /// Reads `file` (relative to [`BuildContext::dir`]) as bytes through the installed
+    /// loader, which records it for the run's log: for a block with a format of its own.
+    pub fn read_file(&self, file: &str) -> Result<DataFile, String> {
+        match &self.loader {
+            Some(l) => l.read(self, file),
+            None => Err(format!(
+                "cannot read `{file}`: this build context has no data loader"
+            )),
+        }
     }
 }
 

@@ -184,12 +184,19 @@ mod tests {
         }
     }
 
+    /// Kinds that cannot be built from their defaults alone: `subsystem` is expanded by
+    /// the compiler, `from_file` needs a data file (its tests build it from a table).
+    const NO_DEFAULT_BUILD: &[&str] = &["subsystem", "from_file"];
+
     #[test]
     fn every_kinds_combined_call_equals_outputs_then_derivatives_bit_for_bit() {
         use crate::contract::{Context, Inputs, Outputs, State};
         use crate::rng;
         let mut checked = 0;
-        for k in kinds().iter().filter(|k| k.name != "subsystem") {
+        for k in kinds()
+            .iter()
+            .filter(|k| !NO_DEFAULT_BUILD.contains(&k.name))
+        {
             let b = k.build_default().unwrap();
             let spec = b.spec();
             let key = rng::key(1, k.name);
@@ -235,7 +242,10 @@ mod tests {
 
     #[test]
     fn every_kind_builds_with_its_defaults() {
-        for k in kinds().iter().filter(|k| k.name != "subsystem") {
+        for k in kinds()
+            .iter()
+            .filter(|k| !NO_DEFAULT_BUILD.contains(&k.name))
+        {
             let b = k
                 .build_default()
                 .unwrap_or_else(|e| panic!("{}: {e}", k.name));

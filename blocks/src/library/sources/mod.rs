@@ -1,9 +1,10 @@
-//! Signal sources: functions of time only.
+//! Signal sources: functions of time only (`from_file`: of time and a data file).
 
 use crate::registry::KindInfo;
 
 pub mod clock;
 pub mod constant;
+pub mod from_file;
 pub mod ramp;
 pub mod sine;
 pub mod step;
@@ -15,4 +16,5 @@ pub(crate) const KINDS: &[KindInfo] = &[
     ramp::KIND,
     sine::KIND,
     clock::KIND,
+    from_file::KIND,
 ];
