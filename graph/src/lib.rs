@@ -12,6 +12,7 @@
 //! resulting [`Plan`] and hands every logged step to a [`recorder::Recorder`].
 
 pub mod compile;
+pub mod data_files;
 pub mod diag;
 pub mod locate;
 pub mod mcap_log;

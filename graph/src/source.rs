@@ -1,4 +1,6 @@
-//! Loaded diagram files, kept for error messages, attachments and reruns.
+//! Loaded files, kept for error messages, attachments and reruns: the diagram files
+//! (text, located errors point into them) and the data files blocks read (bytes: an
+//! MCAP log is binary).
 
 use std::path::{Path, PathBuf};
 
@@ -18,10 +20,26 @@ pub struct SourceFile {
     pub text: String,
 }
 
-/// Every file a compile read, in the order it read them. File 0 is the diagram.
+/// One data file a block read while it was built (`from_file`'s samples).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DataSource {
+    /// The path as opened (canonical when it could be made so).
+    pub path: PathBuf,
+    /// The path as shown in messages and named in the log's attachments: relative to
+    /// the including diagram file's directory, as subsystem files are shown.
+    pub display: String,
+    /// The media type of the attachment (`text/csv`, `application/x-mcap`, ...).
+    pub media_type: String,
+    /// The bytes exactly as read.
+    pub bytes: Vec<u8>,
+}
+
+/// Every file a compile read, in the order it read them. File 0 is the diagram; data
+/// files are a list of their own, since nothing parses them as YAML.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Sources {
     files: Vec<SourceFile>,
+    data: Vec<DataSource>,
 }
 
 impl Sources {
@@ -48,6 +66,18 @@ impl Sources {
     /// All files, diagram first.
     pub fn files(&self) -> &[SourceFile] {
         &self.files
+    }
+
+    /// Adds a data file unless one with the same path is there already.
+    pub fn add_data(&mut self, file: DataSource) {
+        if !self.data.iter().any(|d| d.path == file.path) {
+            self.data.push(file);
+        }
+    }
+
+    /// The data files, in the order blocks read them.
+    pub fn data_files(&self) -> &[DataSource] {
+        &self.data
     }
 
     /// The id of an already loaded file with this canonical path.

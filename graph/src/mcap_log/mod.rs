@@ -3,7 +3,8 @@
 //!
 //! - one channel per block, one field per port (`float64`, or `float64[N]`);
 //! - `log_time = publish_time = k·dt` in integer nanoseconds from the step counter;
-//! - attachments: every source file as loaded, and the resolved parameters;
+//! - attachments: every source file as loaded (diagram files and the data files blocks
+//!   read), and the resolved parameters;
 //! - metadata `run` (seed, dt, stop, solver, tool, diagram hash, command line) at the
 //!   start and `run_end` (status, reason, step, time) at the end, also after a failure;
 //! - metadata `report` (the resolved `report:` section, see [`report_record`]) when the
@@ -174,6 +175,17 @@ fn open_writer(path: &Path, plan: &Plan, info: &RunInfo) -> Result<Opened, Recor
             name: format!("{}{}", run_record::SOURCE_PREFIX, f.display),
             media_type: "application/yaml".into(),
             data: std::borrow::Cow::Borrowed(f.text.as_bytes()),
+        })?;
+    }
+    // Data files under the same prefix and naming, so a rerun lays them out beside the
+    // diagram files exactly where the blocks look for them.
+    for f in plan.sources.data_files() {
+        w.attach(&mcap::Attachment {
+            log_time: 0,
+            create_time: 0,
+            name: format!("{}{}", run_record::SOURCE_PREFIX, f.display),
+            media_type: f.media_type.clone(),
+            data: std::borrow::Cow::Borrowed(&f.bytes),
         })?;
     }
     w.attach(&mcap::Attachment {

@@ -82,9 +82,14 @@ impl LogReader {
     pub fn open(path: &std::path::Path) -> Result<Self, String> {
         let bytes =
             std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        Self::from_bytes(bytes, &path.display().to_string())
+    }
+
+    /// Indexes a log already read into memory; `name` is the file as errors show it.
+    pub fn from_bytes(bytes: Vec<u8>, name: &str) -> Result<Self, String> {
         let summary = mcap::read::Summary::read(&bytes)
-            .map_err(|e| format!("{} is not a valid MCAP file: {e}", path.display()))?
-            .ok_or_else(|| format!("{} has no summary section (was the run interrupted before the log was finished?)", path.display()))?;
+            .map_err(|e| format!("{name} is not a valid MCAP file: {e}"))?
+            .ok_or_else(|| format!("{name} has no summary section (was the run interrupted before the log was finished?)"))?;
         Ok(LogReader { bytes, summary })
     }
 

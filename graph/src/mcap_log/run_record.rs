@@ -25,16 +25,27 @@ pub const RESOLVED_PARAMS: &str = "resolved_params.yaml";
 /// Prefix of the attachment names of source files.
 pub const SOURCE_PREFIX: &str = "source/";
 
-/// FNV-1a 64 over every source file's name and text: the diagram hash.
+/// FNV-1a 64 over every source file's name and text, then every data file's name and
+/// bytes: the diagram hash (a changed data file is a changed run).
 pub fn diagram_hash(plan: &Plan) -> String {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for f in plan.sources.files() {
-        for b in f
-            .display
-            .bytes()
-            .chain([0u8])
-            .chain(f.text.bytes())
-            .chain([0u8])
+    let files = plan
+        .sources
+        .files()
+        .iter()
+        .map(|f| (f.display.as_str(), f.text.as_bytes()));
+    let data = plan
+        .sources
+        .data_files()
+        .iter()
+        .map(|f| (f.display.as_str(), f.bytes.as_slice()));
+    for (name, content) in files.chain(data) {
+        for &b in name
+            .as_bytes()
+            .iter()
+            .chain(&[0u8])
+            .chain(content)
+            .chain(&[0u8])
         {
             h ^= u64::from(b);
             h = h.wrapping_mul(0x0000_0100_0000_01b3);

@@ -3,6 +3,7 @@
 //! through the registry, which validates its typed parameters.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use serde_yaml::{Mapping, Value};
 
@@ -10,6 +11,7 @@ use ferrolink_blocks::params::{format_path, PathSeg, SAMPLE_TIME_FIELD};
 use ferrolink_blocks::registry::{find_kind, kind_names};
 use ferrolink_blocks::{Block, BuildContext, KindInfo, SampleTime};
 
+use crate::data_files::FileLoader;
 use crate::diag::{one_of, Diagnostic, Diagnostics};
 use crate::overrides::{Override, Target};
 use crate::passes::parse::{self, plain_types, serde_error, unknown_field, Role};
@@ -104,6 +106,8 @@ struct Walker<'o> {
     wires: Vec<RawWire>,
     /// Top-level parameters set by `--set`, with the argument that set them.
     set_params: Vec<(String, String)>,
+    /// Reads (and records) the data files blocks ask for.
+    loader: Arc<FileLoader>,
 }
 
 /// Runs the pass on the parsed diagram `doc`. Subsystem files are read into `sources`.
@@ -122,6 +126,7 @@ pub fn instantiate(
         subs: Vec::new(),
         wires: Vec::new(),
         set_params: Vec::new(),
+        loader: Arc::new(FileLoader::new()),
     };
     let sim = w.apply_sim_overrides(
         doc.sim
@@ -141,6 +146,9 @@ pub fn instantiate(
     let mut stack = vec![canonical(&root)];
     w.expand(&doc, "", &vars, &mut stack);
     w.report_unused_overrides();
+    for d in w.loader.take() {
+        w.sources.add_data(d);
+    }
     let Walker {
         sources,
         errors,
@@ -360,10 +368,17 @@ impl Walker<'_> {
                 self.errors.push(d);
                 continue;
             };
+            let here = self.sources.get(doc.file);
             let cx = BuildContext {
                 dt: self.dt,
                 sample_time: entry.sample_time,
                 path: path.clone(),
+                dir: here.path.parent().unwrap_or(Path::new(".")).to_path_buf(),
+                dir_shown: Path::new(&here.display)
+                    .parent()
+                    .unwrap_or(Path::new(""))
+                    .to_path_buf(),
+                loader: Some(self.loader.clone()),
             };
             match (kind.build)(&params, &cx) {
                 Ok(block) => {
@@ -463,6 +478,10 @@ impl Walker<'_> {
                         ))
                     } else {
                         d
+                    };
+                    let d = match &e.help {
+                        Some(h) => d.help(h.clone()),
+                        None => d,
                     };
                     self.errors.push(d);
                 }

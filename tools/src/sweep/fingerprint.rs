@@ -2,14 +2,18 @@
 
 use ferrolink_graph::Plan;
 
-/// FNV-1a 64 over the tool version, the text of every source file of the diagram (not
-/// their paths, so hosts that keep the diagram in different folders agree), the sweep's
-/// `--set` arguments in order, and the number of seeds; as 16 hex digits.
+/// FNV-1a 64 over the tool version, the text of every source file of the diagram and the
+/// bytes of every data file it reads (not their paths, so hosts that keep the diagram in
+/// different folders agree), the sweep's `--set` arguments in order, and the number of
+/// seeds; as 16 hex digits.
 pub fn fingerprint(plan: &Plan, sets: &[String], seeds: u64) -> String {
     let mut h = Fnv::new();
     h.write(env!("CARGO_PKG_VERSION").as_bytes());
     for f in plan.sources.files() {
         h.write(f.text.as_bytes());
+    }
+    for f in plan.sources.data_files() {
+        h.write(&f.bytes);
     }
     for s in sets {
         h.write(s.as_bytes());
