@@ -4,6 +4,7 @@ mod baseline;
 mod common;
 mod docs;
 mod flight;
+mod from_file;
 mod fused_matches;
 mod fused_paper;
 mod invalid_cases;

@@ -152,7 +152,7 @@ fn csv_table(d: &DataSource, request: &TableRequest) -> Result<Table, LoadError>
             Some(j) => format!("line {}, column `{}`", c.lines[e.row], c.names[picked[j]]),
             None => format!("line {}", c.lines[e.row]),
         };
-        LoadError::new(file, format!("`{}` {at}: {}", d.display, e.message))
+        LoadError::new(file, format!("`{}`: {at}: {}", d.display, e.message))
     })
 }
 
@@ -297,7 +297,7 @@ fn log_table(d: &DataSource, request: &TableRequest) -> Result<Table, LoadError>
         };
         LoadError::new(
             LoadPart::File,
-            format!("`{}` {at}: {}", d.display, e.message),
+            format!("`{}`: {at}: {}", d.display, e.message),
         )
     })
 }

@@ -1,0 +1,6 @@
+# A from_file inside a subsystem resolves its file against the subsystem's folder.
+# expect: subsystems/playback-missing.yaml:5:49 tests/cases/subsystems/data/gone.csv): No such file
+version: 1
+sim: { dt: 0.01, stop: 1 }
+blocks:
+  - { id: play, kind: subsystem, file: subsystems/playback-missing.yaml }

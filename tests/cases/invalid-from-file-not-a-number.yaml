@@ -1,0 +1,8 @@
+# A cell that is not a number: its line and column.
+# expect: 8:21 tests/cases/data/not-a-number.csv`: line 3, column `b`: `x` is not a number
+version: 1
+sim: { dt: 0.01, stop: 1 }
+blocks:
+  - id: src
+    kind: from_file
+    params: { file: data/not-a-number.csv }
