@@ -90,7 +90,7 @@ fn bits(v: &[f64]) -> Vec<u64> {
 
 /// The generated run against the interpreted one: outcome, every recorded signal at
 /// every step, and the final continuous state.
-fn assert_same<K: Kernel>(plan: &Plan, kernel: K, what: &str) {
+pub fn assert_same<K: Kernel>(plan: &Plan, kernel: K, what: &str) {
     let (o1, r1, x1) = run_with(plan, Interpreted::new(plan));
     let (o2, r2, x2) = run_with(plan, kernel);
     assert_eq!(o1.status, Status::Completed, "{what}: {:?}", o1.status);

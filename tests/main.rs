@@ -15,3 +15,4 @@ mod rewiring;
 mod robustness;
 mod runs;
 mod solvers;
+mod user_blocks;

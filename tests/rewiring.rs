@@ -149,7 +149,7 @@ fn the_readme_swap_of_the_x_and_y_disturbances() {
 
 #[test]
 fn the_x_axis_swapped_to_a_pid() {
-    let p = rewired("diagrams/README.md", 3, 0);
+    let p = rewired("diagrams/README.md", 4, 0);
     assert_eq!(p.blocks[p.block_index("x_pid").unwrap()].kind, "pid");
     assert!(p.block_index("x.hgo").is_none(), "the x subsystem is gone");
     assert_eq!(driver(&p, "p2a.U_x"), "x_pid.u[0]");
@@ -163,7 +163,7 @@ fn the_x_axis_swapped_to_a_pid() {
 
 #[test]
 fn a_position_bias_shifts_the_flight_by_the_bias() {
-    let p = rewired("diagrams/README.md", 3, 1);
+    let p = rewired("diagrams/README.md", 4, 1);
     assert_eq!(p.blocks[p.block_index("gps").unwrap()].kind, "sensor");
     for (i, axis) in ["x", "y", "z"].iter().enumerate() {
         assert_eq!(driver(&p, &format!("{axis}.hgo.y")), format!("gps.y[{i}]"));
@@ -205,7 +205,7 @@ fn without_the_observers_start_the_bias_makes_the_vehicle_fall() {
 
 #[test]
 fn the_step_disturbance_moved_to_z() {
-    let p = rewired("diagrams/README.md", 3, 2);
+    let p = rewired("diagrams/README.md", 4, 2);
     assert_eq!(driver(&p, "quad.d[4]"), "no_d.y[0]");
     assert_eq!(driver(&p, "quad.d[5]"), "d_yz.y[0]");
     assert_eq!(driver(&p, "d_yz.u1"), "d_y.d[0]");
@@ -215,6 +215,31 @@ fn the_step_disturbance_moved_to_z() {
     // its step: the SMC gain L̂ of y only grows, and without the step's transient it
     // stays below 0.03 over the 180 s flight (1.02 from 10 s on in the unedited loop).
     f.assert_rmse_below([0.012, 0.03, 0.035], "step on z, 20..25 s");
+}
+
+#[test]
+fn the_x_axis_law_written_as_ode_and_expression_blocks() {
+    let p = rewired("diagrams/README.md", 4, 3);
+    assert!(p.block_index("x.hgo").is_none(), "the x subsystem is gone");
+    assert_eq!(p.blocks[p.block_index("x_est").unwrap()].kind, "ode");
+    assert_eq!(p.blocks[p.block_index("x_law").unwrap()].kind, "expression");
+    assert_eq!(driver(&p, "p2a.U_x"), "x_law.u[0]");
+    assert_eq!(driver(&p, "x_law.d"), "x_est.d_hat[0]");
+    assert_eq!(driver(&p, "x_est.a"), "acc.acc[0]");
+    // Feedthrough read from the formulas: d_hat names the velocity, not the
+    // acceleration, which only its state's derivative reads.
+    let est = p.blocks[p.block_index("x_est").unwrap()].block.spec();
+    let (v, a, d) = (
+        est.input_index("v").unwrap(),
+        est.input_index("a").unwrap(),
+        est.output_index("d_hat").unwrap(),
+    );
+    assert!(est.has_feedthrough(v, d) && !est.has_feedthrough(a, d));
+    let f = fly_rewired(&p);
+    assert_eq!(f.saturated_steps, 0);
+    // Measured (seed 0, 20..25 s): 0.0022 / 0.0039 / 0.0360 m; over the whole 180 s
+    // flight x is 0.47 cm after the ascent (the paper's loop 2.6 cm, the PID 6.7 cm).
+    f.assert_rmse_below([0.005, 0.008, 0.045], "x law in the diagram, 20..25 s");
 }
 
 #[test]

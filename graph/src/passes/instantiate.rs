@@ -178,6 +178,29 @@ pub fn instantiate(
     }
 }
 
+/// For a kind whose `--set` also reaches a mapping of its parameters (an `expression`
+/// block's `constants`), what that mapping holds, for the error of an unknown name.
+fn set_into_note(kind: &KindInfo, path: &str, params: &Value) -> Option<String> {
+    let into = kind.set_into?;
+    let names: Vec<String> = params
+        .get(into)
+        .and_then(Value::as_mapping)
+        .map(|m| {
+            m.keys()
+                .filter_map(|k| k.as_str().map(str::to_string))
+                .collect()
+        })
+        .unwrap_or_default();
+    Some(if names.is_empty() {
+        format!("`--set {path}.NAME` also sets `{into}.NAME`, but `{path}` has no `{into}`")
+    } else {
+        format!(
+            "`--set {path}.NAME` also sets `{into}.NAME`; its {into}: {}",
+            one_of(&names)
+        )
+    })
+}
+
 fn canonical(p: &Path) -> PathBuf {
     std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf())
 }
@@ -460,7 +483,8 @@ impl Walker<'_> {
                                 "parameters of `{}`: {}",
                                 entry.kind,
                                 one_of(&expected)
-                            )),
+                            ))
+                            .note_if_some(set_into_note(&kind, &path, &params)),
                             None => Diagnostic::on_command_line(
                                 arg,
                                 format!("{what} `{field}`: {}", plain_types(&e.message)),
