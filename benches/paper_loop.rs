@@ -15,6 +15,7 @@
 //! thread's, and the MCAP writer thread's. On a machine shared with other work, wall time
 //! measures the machine as much as the code; CPU time does not.
 
+mod common;
 #[path = "../tests/fused_paper.rs"]
 #[allow(dead_code)]
 mod fused_paper;
@@ -27,8 +28,8 @@ mod kernel {
 }
 
 use std::hint::black_box;
-use std::time::Instant;
 
+use common::{env, median, timed, Times};
 use ferrolink::graph::mcap_log::{McapRecorder, RunInfo};
 use ferrolink::graph::recorder::{NullRecorder, Recorder};
 use ferrolink::graph::sim::Kernel;
@@ -46,50 +47,6 @@ enum Log {
 /// The plan of a mode that logs as `log` says.
 fn plan(stop: f64, log: Log) -> Plan {
     paper_plan(stop, log == Log::Everything)
-}
-
-/// CPU seconds of this thread (`/proc/thread-self/schedstat`, in ns).
-fn thread_cpu() -> f64 {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|s| s.split_whitespace().next()?.parse::<f64>().ok())
-        .map_or(f64::NAN, |ns| ns * 1e-9)
-}
-
-/// CPU seconds of the whole process, exited threads included (`/proc/self/stat`, user
-/// and system time in clock ticks of 1/100 s).
-fn process_cpu() -> f64 {
-    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    // Fields after the parenthesised command name; utime and stime are the 12th and 13th.
-    let rest = stat.rfind(')').map_or("", |i| &stat[i + 1..]);
-    let f: Vec<f64> = rest
-        .split_whitespace()
-        .map(|s| s.parse().unwrap_or(f64::NAN))
-        .collect();
-    f.get(11)
-        .zip(f.get(12))
-        .map_or(f64::NAN, |(u, s)| (u + s) / 100.0)
-}
-
-/// Times of one run.
-#[derive(Clone, Copy)]
-struct Times {
-    wall: f64,
-    /// The simulation thread.
-    cpu: f64,
-    /// Every other thread (the MCAP writer).
-    other: f64,
-}
-
-fn timed(f: impl FnOnce()) -> Times {
-    let (t0, c0, p0) = (Instant::now(), thread_cpu(), process_cpu());
-    f();
-    let (wall, cpu) = (t0.elapsed().as_secs_f64(), thread_cpu() - c0);
-    Times {
-        wall,
-        cpu,
-        other: (process_cpu() - p0 - cpu).max(0.0),
-    }
 }
 
 /// One framework run: its times, the log's messages and bytes, the final plant state;
@@ -136,23 +93,6 @@ fn fused(stop: f64) -> (Times, Vec<f64>) {
     let times = timed(|| f.run(|_, x, _| last = x[10]));
     black_box(last);
     (times, f.x[..fused_paper::PLANT].to_vec())
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
-
-fn env<T: std::str::FromStr>(name: &str, default: T) -> T {
-    std::env::var(name)
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default)
 }
 
 /// A mode: how the framework logs and whether it runs the generated kernel, or the

@@ -28,10 +28,14 @@ kernel!(
 );
 kernel!(baseline_helix, "../tools/src/kernels/baseline_helix.rs");
 kernel!(paper_sensor_dropout, "kernels/paper_sensor_dropout.rs");
+kernel!(
+    baseline_expression_pid,
+    "kernels/baseline_expression_pid.rs"
+);
 
 /// (diagram, kernel type name, committed file): the tool's compiled kernels, and one
 /// with discrete states kept for this test.
-const KERNELS: [(&str, &str, &str); 5] = [
+const KERNELS: [(&str, &str, &str); 6] = [
     (
         "diagrams/paper_lissajous.yaml",
         "PaperLissajous",
@@ -56,6 +60,11 @@ const KERNELS: [(&str, &str, &str); 5] = [
         "diagrams/baseline_helix.yaml",
         "BaselineHelix",
         "tools/src/kernels/baseline_helix.rs",
+    ),
+    (
+        "diagrams/baseline_expression_pid.yaml",
+        "BaselineExpressionPid",
+        "tests/kernels/baseline_expression_pid.rs",
     ),
 ];
 
@@ -160,6 +169,9 @@ fn the_helix_and_baseline_kernels_give_the_interpreters_bits() {
     let p = plan(4);
     let k = ok(baseline_helix::BaselineHelix::new(&p));
     assert_same(&p, k, "baseline_helix");
+    let p = plan(5);
+    let k = ok(baseline_expression_pid::BaselineExpressionPid::new(&p));
+    assert_same(&p, k, "baseline_expression_pid");
 }
 
 #[test]
