@@ -180,3 +180,21 @@ fn no_allocation_per_step_logging_mcap_at_the_default_rate() {
 fn no_allocation_per_step_logging_mcap_every_signal_every_step() {
     mcap(true, "MCAP every signal every step");
 }
+
+#[test]
+fn no_allocation_per_step_in_the_generic_and_in_diagram_blocks() {
+    // Every kind of issue 11 but from_file (expression, ode, the delays, the table, the
+    // relay, switch, limiter, quantiser and the discrete LTI blocks) in one loop, and
+    // from_file on its CSV beside the fixtures.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let stop = format!("sim.stop={}", (WARM_UP + COUNTED + 1024) as f64 * 1e-3);
+    let set = ferrolink::graph::compile::parse_overrides(&[stop, "sim.dt=0.001".into()]).unwrap();
+    for file in [
+        "tests/fixtures/user_and_generic_blocks.yaml",
+        "tests/fixtures/from_file.yaml",
+    ] {
+        let plan = ferrolink::graph::compile_file(&root.join(file), &set)
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert_none(file, count_in_steps(&plan, &mut NullRecorder));
+    }
+}
