@@ -19,6 +19,7 @@ pub mod library;
 pub mod params;
 pub mod registry;
 pub mod rng;
+pub mod suggest;
 
 pub use contract::{Block, BlockSpec, Context, Inputs, Outputs, PortSpec, SampleTime, State};
 pub use params::{BuildContext, ParamDoc, ParamError, Params};

@@ -217,21 +217,7 @@ impl From<Diagnostic> for Diagnostics {
     }
 }
 
-/// The closest candidate to `name`, if one is close enough to be a likely typo.
-pub fn did_you_mean<'a>(
-    name: &str,
-    candidates: impl IntoIterator<Item = &'a str>,
-) -> Option<&'a str> {
-    let limit = (name.chars().count() / 3).max(1);
-    candidates
-        .into_iter()
-        .map(|c| (strsim::damerau_levenshtein(name, c), c))
-        .filter(|(d, c)| {
-            *d <= limit || (c.len() > 2 && (c.starts_with(name) || name.starts_with(*c)))
-        })
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| c)
-}
+pub use ferrolink_blocks::suggest::did_you_mean;
 
 /// `` `a`, `b` or `c` `` for messages.
 pub fn one_of<S: AsRef<str>>(items: &[S]) -> String {

@@ -2,6 +2,7 @@
 //! functions and their argument counts, vectors indexed, indices in range. The result is
 //! a tree of resolved nodes that [`super::compile`] lowers to bytecode.
 
+use crate::suggest::did_you_mean;
 use std::ops::Range;
 
 use super::parser::{BinOp, Expr, ExprKind};
@@ -200,24 +201,6 @@ pub(crate) enum NodeKind {
     Un(Fn1, Box<Node>),
     Bin(BinOp, Box<Node>, Box<Node>),
     If(Box<Node>, Box<Node>, Box<Node>),
-}
-
-/// The closest of `candidates` to `name`, if close enough to be a likely typo.
-pub(crate) fn did_you_mean<'a>(
-    name: &str,
-    candidates: impl IntoIterator<Item = &'a str>,
-) -> Option<&'a str> {
-    // The same rule as the diagram compiler's (graph/src/diag.rs), so suggestions in
-    // a formula and in the diagram around it behave alike.
-    let limit = (name.chars().count() / 3).max(1);
-    candidates
-        .into_iter()
-        .map(|c| (strsim::damerau_levenshtein(name, c), c))
-        .filter(|(d, c)| {
-            *d <= limit || (c.len() > 2 && (c.starts_with(name) || name.starts_with(*c)))
-        })
-        .min_by_key(|(d, _)| *d)
-        .map(|(_, c)| c)
 }
 
 /// Resolves `e` (parsed from `src`) against `scope`.

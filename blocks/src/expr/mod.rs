@@ -79,7 +79,7 @@ mod eval;
 mod lexer;
 mod parser;
 
-pub(crate) use check::did_you_mean;
+pub(crate) use crate::suggest::did_you_mean;
 pub use check::{function_names, is_identifier, Scope, Symbol};
 
 use eval::{run, Op};
