@@ -348,6 +348,7 @@ impl<'a> Inputs<'a> {
     }
 
     /// All input elements, ports concatenated.
+    #[inline]
     pub fn all(&self) -> &'a [f64] {
         self.data
     }
@@ -392,6 +393,7 @@ impl<'a> Outputs<'a> {
     }
 
     /// All output elements, ports concatenated.
+    #[inline]
     pub fn all(&mut self) -> &mut [f64] {
         self.data
     }

@@ -60,6 +60,42 @@ fn leaf(n: &Node) -> Option<Leaf> {
     }
 }
 
+/// `c*v` or `v*c` with `v` an input or state element: `v` and `c`.
+fn scaled(n: &Node) -> Option<(Leaf, f64)> {
+    let NodeKind::Bin(BinOp::Mul, a, b) = &n.kind else {
+        return None;
+    };
+    match (leaf(a)?, leaf(b)?) {
+        (v @ (Leaf::I(_) | Leaf::S(_)), Leaf::C(c))
+        | (Leaf::C(c), v @ (Leaf::I(_) | Leaf::S(_))) => Some((v, c)),
+        _ => None,
+    }
+}
+
+/// `a - b` of two input or state elements.
+fn difference(n: &Node) -> Option<(Leaf, Leaf)> {
+    let NodeKind::Bin(BinOp::Sub, a, b) = &n.kind else {
+        return None;
+    };
+    match (leaf(a)?, leaf(b)?) {
+        (a @ (Leaf::I(_) | Leaf::S(_)), b @ (Leaf::I(_) | Leaf::S(_))) => Some((a, b)),
+        _ => None,
+    }
+}
+
+/// The index of an input or state leaf.
+fn index(l: Leaf) -> u32 {
+    match l {
+        Leaf::I(i) | Leaf::S(i) => i,
+        _ => unreachable!("only input and state leaves are indexed"),
+    }
+}
+
+fn is_comparison(op: BinOp) -> bool {
+    use BinOp::*;
+    matches!(op, Lt | Le | Gt | Ge | Eq | Ne)
+}
+
 /// The emitted program and the most values it holds on the stack at once.
 pub(crate) struct Emitted {
     pub ops: Vec<Op>,
@@ -90,8 +126,9 @@ struct Emitter {
 
 impl Emitter {
     /// Emits `n` into the accumulator. With `save` the accumulator holds a live value:
-    /// it is pushed by the first instruction of `n`, which is always a leaf load (the
-    /// push is fused into it), so the stack ends one deeper.
+    /// it is pushed by the first instruction of `n`, which is always a leaf load or a
+    /// difference of two leaves (the push is fused into it), so the stack ends one
+    /// deeper.
     fn node(&mut self, n: &Node, save: bool) -> Result<(), ExprError> {
         if let Some(l) = leaf(n) {
             if save {
@@ -110,47 +147,125 @@ impl Emitter {
             });
             return Ok(());
         }
+        if let (false, Some((v, c))) = (save, scaled(n)) {
+            self.ops.push(match v {
+                Leaf::I(i) => Op::MulIC(i, c),
+                _ => Op::MulSC(index(v), c),
+            });
+            return Ok(());
+        }
+        if let Some((a, b)) = difference(n) {
+            if save {
+                self.sp += 1;
+                self.depth = self.depth.max(self.sp);
+            }
+            self.ops.push(match (save, a, b) {
+                (false, Leaf::I(a), Leaf::I(b)) => Op::SubII(a, b),
+                (false, Leaf::I(a), _) => Op::SubIS(a, index(b)),
+                (false, _, Leaf::I(b)) => Op::SubSI(index(a), b),
+                (false, _, _) => Op::SubSS(index(a), index(b)),
+                (true, Leaf::I(a), Leaf::I(b)) => Op::PushSubII(a, b),
+                (true, Leaf::I(a), _) => Op::PushSubIS(a, index(b)),
+                (true, _, Leaf::I(b)) => Op::PushSubSI(index(a), b),
+                (true, _, _) => Op::PushSubSS(index(a), index(b)),
+            });
+            return Ok(());
+        }
         match &n.kind {
+            NodeKind::Bin(op @ (BinOp::Add | BinOp::Sub), a, b)
+                if scaled(a).is_some() || scaled(b).is_some() =>
+            {
+                // A term `c*v` of a sum is one instruction, `acc ± v*c`; a sum whose
+                // first term is one is evaluated the other way round (exact, as above).
+                let (a, b) = match (op, scaled(b)) {
+                    (BinOp::Add, None) if leaf(b).is_none() => (b, a),
+                    _ => (a, b),
+                };
+                match scaled(b) {
+                    Some((v, c)) => {
+                        self.node(a, save)?;
+                        self.ops.push(match (op, v) {
+                            (BinOp::Add, Leaf::I(i)) => Op::AddMulIC(i, c),
+                            (BinOp::Add, _) => Op::AddMulSC(index(v), c),
+                            (_, Leaf::I(i)) => Op::SubMulIC(i, c),
+                            (_, _) => Op::SubMulSC(index(v), c),
+                        });
+                    }
+                    // `c*v - leaf`, `c*v + leaf`: the product loads, the leaf is fused.
+                    None => self.bin(*op, a, b, save)?,
+                }
+            }
             NodeKind::Un(f, a) => {
                 self.node(a, save)?;
                 self.ops
                     .push(if *f == Fn1::Neg { Op::Neg } else { Op::Un(*f) });
             }
-            NodeKind::Bin(op, a, b) => {
-                // `+` and `*` are exactly commutative in IEEE 754, so a leaf left operand
-                // may become the fused right one: `k*(a - b)` as `(a - b)*k`.
-                let (a, b) = match op {
-                    BinOp::Add | BinOp::Mul if leaf(a).is_some() && leaf(b).is_none() => (b, a),
-                    _ => (a, b),
+            NodeKind::Bin(op, a, b) => self.bin(*op, a, b, save)?,
+            NodeKind::If(c, a, b) => {
+                // `if(x > k, ...)` with a constant k: the comparison and the jump in one
+                // instruction.
+                let cmp = match &c.kind {
+                    NodeKind::Bin(op, x, k) if is_comparison(*op) => match leaf(k) {
+                        Some(Leaf::C(k)) => Some((*op, x, k)),
+                        _ => None,
+                    },
+                    _ => None,
                 };
-                self.node(a, save)?;
-                match leaf(b) {
-                    Some(l) => self.ops.push(fused(*op, l)),
+                match cmp {
+                    Some((op, x, k)) => {
+                        self.node(x, save)?;
+                        self.ops.push(Op::JzBinC(op, 0, k));
+                    }
                     None => {
-                        // Every push of the program is made here (a `save` passed down
-                        // starts at a right operand), so this is the one depth check.
-                        if self.sp + 1 > MAX_STACK {
-                            return Err(too_deep(b.span.clone()));
-                        }
-                        self.node(b, true)?;
-                        self.sp -= 1;
-                        self.ops.push(Op::Bin(*op));
+                        self.node(c, save)?;
+                        self.ops.push(Op::Jz(0));
                     }
                 }
-            }
-            NodeKind::If(c, a, b) => {
-                self.node(c, save)?;
-                let jz = self.ops.len();
-                self.ops.push(Op::Jz(0));
+                let jz = self.ops.len() - 1;
                 // The condition is consumed by `Jz`: each branch starts afresh.
                 self.node(a, false)?;
                 let jmp = self.ops.len();
                 self.ops.push(Op::Jmp(0));
-                self.ops[jz] = Op::Jz(self.ops.len() as u32);
+                let to = self.ops.len() as u32;
+                self.ops[jz] = match self.ops[jz] {
+                    Op::JzBinC(op, _, k) => Op::JzBinC(op, to, k),
+                    _ => Op::Jz(to),
+                };
                 self.node(b, false)?;
                 self.ops[jmp] = Op::Jmp(self.ops.len() as u32);
             }
             _ => unreachable!("leaves are handled above"),
+        }
+        Ok(())
+    }
+
+    /// Emits `a op b` into the accumulator (`save` as in [`Emitter::node`]).
+    fn bin(&mut self, op: BinOp, a: &Node, b: &Node, save: bool) -> Result<(), ExprError> {
+        // `+` and `*` are exactly commutative in IEEE 754, so a leaf left operand
+        // may become the fused right one: `k*(a - b)` as `(a - b)*k`.
+        let (a, b) = match op {
+            BinOp::Add | BinOp::Mul if leaf(a).is_some() && leaf(b).is_none() => (b, a),
+            _ => (a, b),
+        };
+        self.node(a, save)?;
+        match leaf(b) {
+            Some(l) => self.ops.push(fused(op, l)),
+            None => {
+                // Every push of the program is made here (a `save` passed down
+                // starts at a right operand), so this is the one depth check.
+                if self.sp + 1 > MAX_STACK {
+                    return Err(too_deep(b.span.clone()));
+                }
+                self.node(b, true)?;
+                self.sp -= 1;
+                self.ops.push(match op {
+                    BinOp::Add => Op::PopAdd,
+                    BinOp::Sub => Op::PopSub,
+                    BinOp::Mul => Op::PopMul,
+                    BinOp::Div => Op::PopDiv,
+                    op => Op::Bin(op),
+                });
+            }
         }
         Ok(())
     }
@@ -178,6 +293,8 @@ fn fused(op: BinOp, l: Leaf) -> Op {
         (BinOp::Sub, Leaf::S(i)) => Op::SubS(i),
         (BinOp::Mul, Leaf::S(i)) => Op::MulS(i),
         (BinOp::Div, Leaf::S(i)) => Op::DivS(i),
+        (BinOp::Lo, Leaf::C(c)) => Op::LoC(c),
+        (BinOp::Hi, Leaf::C(c)) => Op::HiC(c),
         (op, Leaf::C(c)) => Op::BinC(op, c),
         (op, Leaf::I(i)) => Op::BinI(op, i),
         (op, Leaf::S(i)) => Op::BinS(op, i),

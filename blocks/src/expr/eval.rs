@@ -35,11 +35,51 @@ pub(crate) enum Op {
     SubS(u32),
     MulS(u32),
     DivS(u32),
+    // Superinstructions for the commonest shapes of control formulas, each one dispatch
+    // where the plain instructions take two or three. Besides the dispatches they save,
+    // the product or difference of two leaves is computed off the accumulator's chain
+    // of dependent operations (and not through a push and a pop), so the processor
+    // overlaps it with the instructions before.
+    /// `acc = u[i]*c` (from `c*u` or `u*c`).
+    MulIC(u32, f64),
+    /// `acc = x[i]*c`.
+    MulSC(u32, f64),
+    /// `acc += u[i]*c`: a term `c*u` of a sum.
+    AddMulIC(u32, f64),
+    /// `acc -= u[i]*c`.
+    SubMulIC(u32, f64),
+    /// `acc += x[i]*c`.
+    AddMulSC(u32, f64),
+    /// `acc -= x[i]*c`.
+    SubMulSC(u32, f64),
+    /// `acc = a - b` of two inputs or states (`I` = u, `S` = x: `SubIS` is `u[a] - x[b]`).
+    SubII(u32, u32),
+    SubIS(u32, u32),
+    SubSI(u32, u32),
+    SubSS(u32, u32),
+    /// The same differences, pushing the accumulator first (a right operand).
+    PushSubII(u32, u32),
+    PushSubIS(u32, u32),
+    PushSubSI(u32, u32),
+    PushSubSS(u32, u32),
+    /// `acc = lo(acc, c)`, `acc = hi(acc, c)`: the halves of `clamp` and `sat` with a
+    /// constant bound, without `BinC`'s second dispatch on the operator.
+    LoC(f64),
+    HiC(f64),
+    /// Jump to the target when `acc op c == 0`: an `if` whose condition compares with
+    /// a constant, without materialising the 1 or 0.
+    JzBinC(BinOp, u32, f64),
     /// Any operator with a leaf right operand.
     BinC(BinOp, f64),
     BinI(BinOp, u32),
     BinS(BinOp, u32),
     BinT(BinOp),
+    /// `acc = pop() + acc`, and `-`, `*`, `/`: the four arithmetic operators without
+    /// `Bin`'s second dispatch on the operator.
+    PopAdd,
+    PopSub,
+    PopMul,
+    PopDiv,
     /// `acc = pop() op acc`.
     Bin(BinOp),
     Neg,
@@ -48,6 +88,8 @@ pub(crate) enum Op {
     Jz(u32),
     /// Jump to the target.
     Jmp(u32),
+    /// `out[k] = acc`: the end of one program of a [`super::ProgramSet`].
+    Store(u32),
 }
 
 /// `a op b`, the one definition used by the evaluator and by constant folding, so a
@@ -134,11 +176,17 @@ pub(crate) fn un(f: Fn1, a: f64) -> f64 {
     }
 }
 
-/// Runs `ops` with a stack of `N` slots. The compiler guarantees the program never
-/// holds more than `N` pending values and that every offset is within `u` and `x` of
-/// the block it was compiled for.
+/// Runs `ops` with a stack of `N` slots and returns the accumulator; `Store`s write
+/// into `out`. The compiler guarantees the program never holds more than `N` pending
+/// values and that every offset is within `u` and `x` of the block it was compiled for.
 #[inline(always)]
-pub(crate) fn run<const N: usize>(ops: &[Op], u: &[f64], x: &[f64], t: f64) -> f64 {
+pub(crate) fn run<const N: usize>(
+    ops: &[Op],
+    u: &[f64],
+    x: &[f64],
+    t: f64,
+    out: &mut [f64],
+) -> f64 {
     let mut stack = [0.0f64; N];
     let mut sp = 0usize;
     let mut acc = 0.0f64;
@@ -148,6 +196,12 @@ pub(crate) fn run<const N: usize>(ops: &[Op], u: &[f64], x: &[f64], t: f64) -> f
             stack[sp] = acc;
             sp += 1;
             acc = $v;
+        }};
+    }
+    macro_rules! pop {
+        () => {{
+            sp -= 1;
+            stack[sp]
         }};
     }
     while let Some(&op) = ops.get(pc) {
@@ -173,10 +227,39 @@ pub(crate) fn run<const N: usize>(ops: &[Op], u: &[f64], x: &[f64], t: f64) -> f
             Op::SubS(i) => acc -= x[i as usize],
             Op::MulS(i) => acc *= x[i as usize],
             Op::DivS(i) => acc /= x[i as usize],
+            Op::MulIC(i, c) => acc = u[i as usize] * c,
+            Op::MulSC(i, c) => acc = x[i as usize] * c,
+            Op::AddMulIC(i, c) => acc += u[i as usize] * c,
+            Op::SubMulIC(i, c) => acc -= u[i as usize] * c,
+            Op::AddMulSC(i, c) => acc += x[i as usize] * c,
+            Op::SubMulSC(i, c) => acc -= x[i as usize] * c,
+            Op::SubII(a, b) => acc = u[a as usize] - u[b as usize],
+            Op::SubIS(a, b) => acc = u[a as usize] - x[b as usize],
+            Op::SubSI(a, b) => acc = x[a as usize] - u[b as usize],
+            Op::SubSS(a, b) => acc = x[a as usize] - x[b as usize],
+            Op::PushSubII(a, b) => push!(u[a as usize] - u[b as usize]),
+            Op::PushSubIS(a, b) => push!(u[a as usize] - x[b as usize]),
+            Op::PushSubSI(a, b) => push!(x[a as usize] - u[b as usize]),
+            Op::PushSubSS(a, b) => push!(x[a as usize] - x[b as usize]),
+            Op::LoC(c) => acc = lo(acc, c),
+            Op::HiC(c) => acc = hi(acc, c),
+            Op::JzBinC(op, to, c) => {
+                if bin(op, acc, c) == 0.0 {
+                    pc = to as usize;
+                }
+            }
             Op::BinC(op, c) => acc = bin(op, acc, c),
             Op::BinI(op, i) => acc = bin(op, acc, u[i as usize]),
             Op::BinS(op, i) => acc = bin(op, acc, x[i as usize]),
             Op::BinT(op) => acc = bin(op, acc, t),
+            // The popped value stays the left operand, as in the source: the order
+            // does not change the sum or product, but keeps NaN payloads those of `bin`.
+            #[allow(clippy::assign_op_pattern)]
+            Op::PopAdd => acc = pop!() + acc,
+            Op::PopSub => acc = pop!() - acc,
+            #[allow(clippy::assign_op_pattern)]
+            Op::PopMul => acc = pop!() * acc,
+            Op::PopDiv => acc = pop!() / acc,
             Op::Bin(op) => {
                 sp -= 1;
                 acc = bin(op, stack[sp], acc);
@@ -189,6 +272,7 @@ pub(crate) fn run<const N: usize>(ops: &[Op], u: &[f64], x: &[f64], t: f64) -> f
                 }
             }
             Op::Jmp(to) => pc = to as usize,
+            Op::Store(k) => out[k as usize] = acc,
         }
     }
     acc

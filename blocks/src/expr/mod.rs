@@ -67,7 +67,20 @@
 //!
 //! [`lexer`](self) (tokens with spans) → `parser` (syntax tree with spans) → `check`
 //! (names, widths, arity, did-you-mean) → `compile` (constant folding, bytecode, stack
-//! depth) → `eval` (the evaluator).
+//! depth) → `eval` (the evaluator); `set` ([`ProgramSet`]) runs a block's programs as
+//! one, each value stored straight into the output slice.
+//!
+//! # Speed
+//!
+//! Issue 11 asks for an element written as `ode` + `expression` to run within 2x of the
+//! same element in Rust (`cargo bench -p ferrolink-blocks --bench expr_pid`). What
+//! costs is dispatch, not arithmetic: each instruction is an indirect jump, and a
+//! second one (`Bin(op)`'s `match op`) roughly doubles its price. So the commonest
+//! shapes of control formulas are single instructions with no second dispatch: `c*v`,
+//! `acc ± c*v` (a term of a gain sum), `a - b` of two leaves (an error, a filter
+//! input), pop-and-`+ - * /`, the constant halves of `clamp`, and an `if` on a
+//! comparison with a constant as one compare-and-jump. Each computes exactly the `f64`
+//! operations of the tree, in its order (up to the exact commutations above).
 
 use std::ops::Range;
 
@@ -78,9 +91,11 @@ mod compile;
 mod eval;
 mod lexer;
 mod parser;
+mod set;
 
 pub(crate) use check::did_you_mean;
 pub use check::{function_names, is_identifier, Scope, Symbol};
+pub use set::ProgramSet;
 
 use eval::{run, Op};
 
@@ -203,9 +218,9 @@ impl Program {
         // The smallest stack that fits, so a shallow program (the common case) does not
         // zero a large array at every call.
         match self.depth {
-            0..=4 => run::<4>(&self.ops, u, x, t),
-            5..=12 => run::<12>(&self.ops, u, x, t),
-            _ => run::<MAX_STACK>(&self.ops, u, x, t),
+            0..=4 => run::<4>(&self.ops, u, x, t, &mut []),
+            5..=12 => run::<12>(&self.ops, u, x, t, &mut []),
+            _ => run::<MAX_STACK>(&self.ops, u, x, t, &mut []),
         }
     }
 

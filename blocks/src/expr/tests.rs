@@ -174,13 +174,14 @@ fn constants_fold_to_the_bits_of_unfolded_evaluation() {
 
 #[test]
 fn leaves_are_fused_into_instructions() {
-    // kp*e + ki*xi + kd*(e - xf)/tf: ten instructions, one pending value at most.
+    // kp*e + ki*xi + kd*(e - xf)/tf: six instructions (`e*kp`, `+= xi*ki`, push
+    // `e - xf`, `*kd`, `/tf`, pop and add), one pending value at most.
     let mut s = scope();
     for (n, v) in [("kp", 1.0), ("ki", 2.0), ("kd", 3.0), ("tf", 4.0)] {
         s.declare(n, Symbol::Constant(v)).unwrap();
     }
     let p = compile("kp*a + ki*x0 + kd*(a - x1)/tf", &s).unwrap();
-    assert_eq!(p.len(), 10);
+    assert_eq!(p.len(), 6);
     assert_eq!(p.stack_depth(), 1);
     let want = 1.0 * U[0] + 2.0 * X[0] + (U[0] - X[1]) * 3.0 / 4.0;
     assert_eq!(p.eval(&U, &X, T).to_bits(), want.to_bits());
@@ -370,4 +371,65 @@ fn fuzz_no_input_panics_and_every_span_is_on_the_string() {
     }
     // The generator must exercise both paths.
     assert!(ok > 300 && failed > 300, "ok {ok}, failed {failed}");
+}
+
+#[test]
+fn superinstructions_match_rust_bit_for_bit() {
+    let (a, b, k) = (U[0], U[1], 2.5f64);
+    let (x0, x1) = (X[0], X[1]);
+    // Differences of two leaves, loaded and (as right operands) pushed.
+    same("a - b", a - b);
+    same("a - x1", a - x1);
+    same("x1 - a", x1 - a);
+    same("x0 - x1", x0 - x1);
+    same("k + (a - b)*(x0 - x1)", k + (a - b) * (x0 - x1));
+    same(
+        "x0*(x1 - b) - (x0 - a)/(a - x1)",
+        x0 * (x1 - b) - (x0 - a) / (a - x1),
+    );
+    // Terms c*v of sums, in either order and with either sign.
+    same("k*a", k * a);
+    same("x1*k", x1 * k);
+    same("k*a + k*x0 - k*b - x1*k", k * a + k * x0 - k * b - x1 * k);
+    same("sin(a) + k*b", a.sin() + k * b);
+    same("k*b + sin(a)", k * b + a.sin());
+    same("k*b - sin(a)", k * b - a.sin());
+    same("k*b + a", k * b + a);
+    // Constant clamp bounds and comparisons fused with the `if` jump (NaN: false,
+    // except `!=`).
+    same("clamp(k*a, -0.5, 0.5)", (k * a).clamp(-0.5, 0.5));
+    same("sat(x1, 2)", -2.0);
+    same("if(k*a > 0.5, 1, 2)", 1.0);
+    same("if(k*a < 0.5, 1, 2)", 2.0);
+    same("if(sqrt(b) > 0, 1, 2)", 2.0);
+    same("if(sqrt(b) <= 0, 1, 2)", 2.0);
+    same("if(sqrt(b) != 0, 1, 2)", 1.0);
+    same("if(a == 0.3, 1, 2)", 1.0);
+    same("x0 + if(a >= 1, 1, if(x0 - x1 < 5, 3, 4))", x0 + 3.0);
+}
+
+#[test]
+fn a_program_set_writes_each_program_as_eval_would() {
+    let srcs = [
+        "if(k*a > 0.5, if(a - x1 > 4, 0, b), 7)",
+        "a",
+        "(a - x1)*k + x0*k",
+        "if(sqrt(b) < 0, 1, if(a < b, 2, 3))",
+        "1.5",
+    ];
+    let programs: Vec<Program> = srcs.iter().map(|s| compile(s, &scope()).unwrap()).collect();
+    let set = ProgramSet::new(&programs);
+    assert_eq!(set.len(), srcs.len());
+    let mut out = [f64::NAN; 5];
+    set.eval_into(&U, &X, T, &mut out);
+    for (p, y) in programs.iter().zip(out) {
+        assert_eq!(p.eval(&U, &X, T).to_bits(), y.to_bits());
+    }
+    // Every branch: the inputs that flip the conditions.
+    let u = [-0.3, 1.7, 10.0, 20.0, 30.0];
+    set.eval_into(&u, &X, T, &mut out);
+    for (p, y) in programs.iter().zip(out) {
+        assert_eq!(p.eval(&u, &X, T).to_bits(), y.to_bits());
+    }
+    assert!(ProgramSet::new(&[]).is_empty());
 }

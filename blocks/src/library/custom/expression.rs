@@ -4,7 +4,7 @@ use serde_yaml::{Mapping, Value};
 
 use super::{compile_outputs, declare_constants, declare_inputs, mapping, ports, reads_time};
 use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, SampleTime, State};
-use crate::expr::{Program, Scope};
+use crate::expr::{Program, ProgramSet, Scope};
 use crate::params::{BuildContext, FromParams, ParamError};
 use crate::registry::KindInfo;
 
@@ -49,7 +49,7 @@ invariant unless a formula reads `t`. Sample time: continuous (or the diagram's
 pub struct Expression {
     spec: BlockSpec,
     /// One program per output element, ports concatenated.
-    programs: Vec<Program>,
+    programs: ProgramSet,
 }
 
 /// Registry entry of `expression`.
@@ -81,8 +81,11 @@ impl FromParams for Expression {
         if !reads_time(&outputs) {
             spec = spec.time_invariant();
         }
-        let programs = outputs.into_iter().flat_map(|o| o.programs).collect();
-        Ok(Expression { spec, programs })
+        let programs: Vec<Program> = outputs.into_iter().flat_map(|o| o.programs).collect();
+        Ok(Expression {
+            spec,
+            programs: ProgramSet::new(&programs),
+        })
     }
 }
 
@@ -93,10 +96,7 @@ impl Block for Expression {
 
     #[inline]
     fn outputs(&self, cx: &Context, _x: &State, u: &Inputs, y: &mut Outputs) {
-        let u = u.all();
-        for (y, p) in y.all().iter_mut().zip(&self.programs) {
-            *y = p.eval(u, &[], cx.t);
-        }
+        self.programs.eval_into(u.all(), &[], cx.t, y.all());
     }
 }
 

@@ -8,7 +8,7 @@ use super::{
     ports, reads_time,
 };
 use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, State};
-use crate::expr::{did_you_mean, Program, Scope, Symbol};
+use crate::expr::{did_you_mean, Program, ProgramSet, Scope, Symbol};
 use crate::library::dynamics::continuous_only;
 use crate::params::{BuildContext, FromParams, ParamError, PathSeg};
 use crate::registry::KindInfo;
@@ -55,9 +55,9 @@ never feed through). Sample time: continuous (a discrete `sample_time` is an err
 pub struct Ode {
     spec: BlockSpec,
     /// One program per output element, ports concatenated.
-    outputs: Vec<Program>,
+    outputs: ProgramSet,
     /// One program per state, in state order.
-    derivatives: Vec<Program>,
+    derivatives: ProgramSet,
     x0: Vec<f64>,
 }
 
@@ -144,11 +144,11 @@ impl FromParams for Ode {
         if !reads_time(&outputs) {
             spec = spec.time_invariant();
         }
-        let outputs = outputs.into_iter().flat_map(|o| o.programs).collect();
+        let outputs: Vec<Program> = outputs.into_iter().flat_map(|o| o.programs).collect();
         Ok(Ode {
             spec,
-            outputs,
-            derivatives,
+            outputs: ProgramSet::new(&outputs),
+            derivatives: ProgramSet::new(&derivatives),
             x0,
         })
     }
@@ -165,18 +165,12 @@ impl Block for Ode {
 
     #[inline]
     fn outputs(&self, cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
-        let u = u.all();
-        for (y, p) in y.all().iter_mut().zip(&self.outputs) {
-            *y = p.eval(u, x.xc, cx.t);
-        }
+        self.outputs.eval_into(u.all(), x.xc, cx.t, y.all());
     }
 
     #[inline]
     fn derivatives(&self, cx: &Context, x: &State, u: &Inputs, dx: &mut [f64]) {
-        let u = u.all();
-        for (d, p) in dx.iter_mut().zip(&self.derivatives) {
-            *d = p.eval(u, x.xc, cx.t);
-        }
+        self.derivatives.eval_into(u.all(), x.xc, cx.t, dx);
     }
 }
 
