@@ -4,7 +4,7 @@
 use std::ops::Range;
 
 use super::check::{Fn1, Node, NodeKind};
-use super::eval::{bin, un, Op};
+use super::eval::{bin, jump_unless, un, Op};
 use super::parser::BinOp;
 use super::{ExprError, MAX_STACK};
 
@@ -214,7 +214,7 @@ impl Emitter {
                 match cmp {
                     Some((op, x, k)) => {
                         self.node(x, save)?;
-                        self.ops.push(Op::JzBinC(op, 0, k));
+                        self.ops.push(jump_unless(op, 0, k));
                     }
                     None => {
                         self.node(c, save)?;
@@ -227,10 +227,8 @@ impl Emitter {
                 let jmp = self.ops.len();
                 self.ops.push(Op::Jmp(0));
                 let to = self.ops.len() as u32;
-                self.ops[jz] = match self.ops[jz] {
-                    Op::JzBinC(op, _, k) => Op::JzBinC(op, to, k),
-                    _ => Op::Jz(to),
-                };
+                // The jump was emitted with target 0: moving it sets the target.
+                self.ops[jz] = self.ops[jz].moved(to);
                 self.node(b, false)?;
                 self.ops[jmp] = Op::Jmp(self.ops.len() as u32);
             }

@@ -8,6 +8,33 @@
 use super::check::Fn1;
 use super::parser::BinOp;
 
+impl Op {
+    /// The instruction with its jump target (if it has one) moved by `by`.
+    pub(crate) fn moved(self, by: u32) -> Op {
+        match self {
+            Op::Jz(to) => Op::Jz(to + by),
+            Op::Jmp(to) => Op::Jmp(to + by),
+            Op::JnGtC(to, c) => Op::JnGtC(to + by, c),
+            Op::JnLtC(to, c) => Op::JnLtC(to + by, c),
+            Op::JnGeC(to, c) => Op::JnGeC(to + by, c),
+            Op::JnLeC(to, c) => Op::JnLeC(to + by, c),
+            Op::JzBinC(op, to, c) => Op::JzBinC(op, to + by, c),
+            op => op,
+        }
+    }
+}
+
+/// The compare-and-jump for `if(acc op c, ...)`, to `to`.
+pub(crate) fn jump_unless(op: BinOp, to: u32, c: f64) -> Op {
+    match op {
+        BinOp::Gt => Op::JnGtC(to, c),
+        BinOp::Lt => Op::JnLtC(to, c),
+        BinOp::Ge => Op::JnGeC(to, c),
+        BinOp::Le => Op::JnLeC(to, c),
+        op => Op::JzBinC(op, to, c),
+    }
+}
+
 /// One instruction. `C` = a constant, `I` = an input element (offset into the
 /// concatenated inputs), `S` = a state element, `T` = the time.
 /// `Load*` overwrites the accumulator; `Push*` first pushes it.
@@ -66,8 +93,15 @@ pub(crate) enum Op {
     /// constant bound, without `BinC`'s second dispatch on the operator.
     LoC(f64),
     HiC(f64),
-    /// Jump to the target when `acc op c == 0`: an `if` whose condition compares with
-    /// a constant, without materialising the 1 or 0.
+    /// Jump to the target unless `acc > c` (resp. `<`, `>=`, `<=`): an `if` whose
+    /// condition compares with a constant, without materialising the 1 or 0 and
+    /// without a second dispatch on the comparison. A NaN jumps, as `Jz` would on the
+    /// comparison's 0.
+    JnGtC(u32, f64),
+    JnLtC(u32, f64),
+    JnGeC(u32, f64),
+    JnLeC(u32, f64),
+    /// The same for any operator: jump when `acc op c == 0` (`==` and `!=`).
     JzBinC(BinOp, u32, f64),
     /// Any operator with a leaf right operand.
     BinC(BinOp, f64),
@@ -90,6 +124,10 @@ pub(crate) enum Op {
     Jmp(u32),
     /// `out[k] = acc`: the end of one program of a [`super::ProgramSet`].
     Store(u32),
+    /// `out[k] = u[i]`, `out[k] = x[i]`: a whole program that is one input or state
+    /// (`y = x`, `ẋ = v`, `ẋ = e`), load and store in one.
+    StoreI(u32, u32),
+    StoreS(u32, u32),
 }
 
 /// `a op b`, the one definition used by the evaluator and by constant folding, so a
@@ -243,6 +281,32 @@ pub(crate) fn run<const N: usize>(
             Op::PushSubSS(a, b) => push!(x[a as usize] - x[b as usize]),
             Op::LoC(c) => acc = lo(acc, c),
             Op::HiC(c) => acc = hi(acc, c),
+            // `!(acc > c)` on purpose: a NaN must jump (the comparison gives 0), which
+            // `acc <= c` would not.
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            Op::JnGtC(to, c) => {
+                if !(acc > c) {
+                    pc = to as usize;
+                }
+            }
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            Op::JnLtC(to, c) => {
+                if !(acc < c) {
+                    pc = to as usize;
+                }
+            }
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            Op::JnGeC(to, c) => {
+                if !(acc >= c) {
+                    pc = to as usize;
+                }
+            }
+            #[allow(clippy::neg_cmp_op_on_partial_ord)]
+            Op::JnLeC(to, c) => {
+                if !(acc <= c) {
+                    pc = to as usize;
+                }
+            }
             Op::JzBinC(op, to, c) => {
                 if bin(op, acc, c) == 0.0 {
                     pc = to as usize;
@@ -273,6 +337,8 @@ pub(crate) fn run<const N: usize>(
             }
             Op::Jmp(to) => pc = to as usize,
             Op::Store(k) => out[k as usize] = acc,
+            Op::StoreI(k, i) => out[k as usize] = u[i as usize],
+            Op::StoreS(k, i) => out[k as usize] = x[i as usize],
         }
     }
     acc

@@ -24,15 +24,18 @@ impl ProgramSet {
     pub fn new(programs: &[Program]) -> Self {
         let mut ops = Vec::with_capacity(programs.iter().map(|p| p.ops.len() + 1).sum());
         for (k, p) in programs.iter().enumerate() {
-            // Jump targets are absolute within a program: move them with it.
-            let base = ops.len() as u32;
-            ops.extend(p.ops.iter().map(|&op| match op {
-                Op::Jz(to) => Op::Jz(to + base),
-                Op::Jmp(to) => Op::Jmp(to + base),
-                Op::JzBinC(op, to, c) => Op::JzBinC(op, to + base, c),
-                op => op,
-            }));
-            ops.push(Op::Store(k as u32));
+            let k = k as u32;
+            match p.ops.as_slice() {
+                // A program that is one leaf: its load is its store.
+                [Op::LoadI(i)] => ops.push(Op::StoreI(k, *i)),
+                [Op::LoadS(i)] => ops.push(Op::StoreS(k, *i)),
+                _ => {
+                    // Jump targets are absolute within a program: move them with it.
+                    let base = ops.len() as u32;
+                    ops.extend(p.ops.iter().map(|op| op.moved(base)));
+                    ops.push(Op::Store(k));
+                }
+            }
         }
         ProgramSet {
             ops,

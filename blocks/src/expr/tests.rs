@@ -416,11 +416,13 @@ fn a_program_set_writes_each_program_as_eval_would() {
         "(a - x1)*k + x0*k",
         "if(sqrt(b) < 0, 1, if(a < b, 2, 3))",
         "1.5",
+        // One leaf: a single load-and-store instruction.
+        "x1",
     ];
     let programs: Vec<Program> = srcs.iter().map(|s| compile(s, &scope()).unwrap()).collect();
     let set = ProgramSet::new(&programs);
     assert_eq!(set.len(), srcs.len());
-    let mut out = [f64::NAN; 5];
+    let mut out = [f64::NAN; 6];
     set.eval_into(&U, &X, T, &mut out);
     for (p, y) in programs.iter().zip(out) {
         assert_eq!(p.eval(&U, &X, T).to_bits(), y.to_bits());
