@@ -2,6 +2,7 @@
 
 mod baseline;
 mod common;
+mod delays;
 mod docs;
 mod flight;
 mod from_file;

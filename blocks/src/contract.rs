@@ -12,6 +12,14 @@
 //!   `ẋc = f(t, x, u)`, and [`Block::update`] computes `xd⁺ = h(t, x, u)` at sample hits.
 //!   All blocks update from one snapshot, then commit together.
 //!
+//! A discrete block's outputs are computed at its sample hits and held in between. A
+//! *continuous* block may have discrete state too: the simulator updates it at every
+//! major step `k` (the hit index is `k`), after the outputs and before the solver step,
+//! and the block's outputs are computed at every solver stage from it. That is how a
+//! block keeps a history of its input, sampled at every step, and reads it at the stage
+//! times: `transport_delay` and `variable_delay` (a plan with such a block steps at dt
+//! at most under dp45, so that the history is uniform in time).
+//!
 //! Nothing here allocates: [`Inputs`] and [`Outputs`] are views into buffers the
 //! simulator allocated once at start-up.
 
@@ -20,7 +28,8 @@ use std::fmt;
 /// When a block is evaluated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SampleTime {
-    /// Evaluated at every solver stage; may hold continuous state.
+    /// Evaluated at every solver stage; may hold continuous state, and discrete state
+    /// updated at every major step (see [`BlockSpec::discrete_states`]).
     Continuous,
     /// Evaluated at `t = k·period + offset` (seconds) and held in between (zero-order
     /// hold across rates). `period` must be an integer multiple of the diagram's `dt`.
@@ -177,6 +186,17 @@ impl BlockSpec {
     }
 
     /// Sets the number of discrete states.
+    ///
+    /// A discrete block's discrete state is updated at its sample hits. A continuous
+    /// block may have discrete state as well: the simulator then updates it at every
+    /// major step `k` (with [`Context::hit`] = `k`), after every block's outputs at `t_k`
+    /// and before the solver step from `t_k`, together with the discrete blocks' updates
+    /// (from one snapshot, committed together). The outputs at the solver stages of
+    /// step `k` see the updated state, those at `t_k` the state before the update; the
+    /// first stage, at `t_k`, reuses the major step's outputs, so the update must not
+    /// change the block's outputs at `t_k` itself (a delay's newest sample is the input
+    /// it already interpolated toward). Under dp45 a plan with such a block steps at
+    /// most `dt` at a time.
     pub fn discrete_states(mut self, n: usize) -> Self {
         self.discrete_states = n;
         self
@@ -294,6 +314,7 @@ pub struct Context {
     /// Major step counter `k`; time on the grid is exactly `k·dt`.
     pub step: u64,
     /// For discrete blocks: index of the current (or last) sample hit, 0 at the first.
+    /// In the update of a continuous block with discrete state: the step `k`.
     pub hit: u64,
     /// Random key of this block: a hash of the run seed and the block's path. Feed it to
     /// [`crate::rng`] with a sample counter for reproducible noise.
@@ -475,8 +496,9 @@ pub trait Block: std::any::Any + Send + Sync {
     /// Computes the continuous-state derivative `ẋc = f(t, x, u)`. Default: none.
     fn derivatives(&self, _cx: &Context, _x: &State, _u: &Inputs, _dx: &mut [f64]) {}
 
-    /// Computes the next discrete state `xd⁺ = h(t, x, u)` at a sample hit. `xd_next`
-    /// arrives holding a copy of the current discrete state. Default: keep it.
+    /// Computes the next discrete state `xd⁺ = h(t, x, u)` at a sample hit (for a
+    /// continuous block with discrete state, at every major step). `xd_next` arrives
+    /// holding a copy of the current discrete state. Default: keep it.
     fn update(&self, _cx: &Context, _x: &State, _u: &Inputs, _xd_next: &mut [f64]) {}
 
     /// Computes [`Block::outputs`] and [`Block::derivatives`] at the same instant in one

@@ -131,6 +131,13 @@ impl Harness {
         self
     }
 
+    /// Sets the major step counter seen by the next evaluation ([`Harness::step`]
+    /// advances it by one).
+    pub fn set_step(&mut self, step: u64) -> &mut Self {
+        self.cx.step = step;
+        self
+    }
+
     /// Current time.
     pub fn time(&self) -> f64 {
         self.cx.t
@@ -240,9 +247,11 @@ impl Harness {
     /// Advances the block by `dt` with its inputs held: one classical RK4 step of the
     /// continuous state, and for a discrete block, an update at each sample hit
     /// (`period` taken from the block's sample time; a base-rate block hits every step).
+    /// A continuous block with discrete state is updated at every step, as the
+    /// simulator does.
     pub fn step(&mut self, dt: f64) -> &mut Self {
         let hits = match self.block.spec().sample() {
-            SampleTime::Continuous => false,
+            SampleTime::Continuous => self.block.spec().n_discrete() > 0,
             SampleTime::BaseRate => true,
             SampleTime::Discrete { period, offset } => {
                 let k = ((self.cx.t - offset) / period).round();

@@ -92,10 +92,14 @@ pub(crate) struct Exec<'p> {
     pub stage: Vec<Eval<'p>>,
     /// Derivatives not computed during the pass, with the fetches they still need.
     pub late: Vec<Eval<'p>>,
-    /// Discrete blocks with discrete state, with every input fetched, for updates.
+    /// Blocks with discrete state, with every input fetched, for updates: discrete
+    /// blocks at their hits, continuous ones at every major step ([`update_hit`]).
     pub updates: Vec<Eval<'p>>,
     /// Rates of the discrete blocks (for the next event of the adaptive solver).
     pub discrete: Vec<Rate>,
+    /// Whether a continuous block has discrete state: its history is sampled at every
+    /// major step, so the adaptive solver must stop at every one.
+    pub every_step: bool,
     pub fetches: Vec<Fetch>,
 }
 
@@ -114,22 +118,7 @@ impl<'p> Exec<'p> {
     }
 
     fn build(plan: &'p Plan, analyse: bool) -> Self {
-        // Every input element with its source, per block (undriven elements keep 0).
-        let wired: Vec<Vec<Fetch>> = plan
-            .blocks
-            .iter()
-            .map(|pb| {
-                plan.gathers[pb.gathers.clone()]
-                    .iter()
-                    .flat_map(|g| {
-                        (0..g.len).map(move |i| Fetch {
-                            src: to_u32(g.src + i),
-                            dst: to_u32(g.dst + i),
-                        })
-                    })
-                    .collect()
-            })
-            .collect();
+        let wired = wired_inputs(plan);
         let first_fetch = first_fetch_positions(plan, &wired).filter(|_| analyse);
         let mut fetches: Vec<Fetch> = Vec::new();
         let mut push = |list: &mut dyn Iterator<Item = Fetch>| {
@@ -194,13 +183,16 @@ impl<'p> Exec<'p> {
         let mut late = Vec::new();
         let mut updates = Vec::new();
         let mut discrete = Vec::new();
+        let mut every_step = false;
         for b in 0..plan.blocks.len() {
             let pb = &plan.blocks[b];
             if !continuous(b) {
                 discrete.push(pb.rate);
-                if !pb.xd.is_empty() {
-                    updates.push(eval(b, push(&mut wired[b].iter().copied())));
-                }
+            }
+            if !pb.xd.is_empty() {
+                // A continuous block's discrete state is updated at every major step.
+                every_step |= continuous(b);
+                updates.push(eval(b, push(&mut wired[b].iter().copied())));
             }
             if pb.xc.is_empty() {
                 continue;
@@ -216,6 +208,9 @@ impl<'p> Exec<'p> {
                     .collect(),
                 _ => wired[b].clone(),
             };
+            // A continuous block with discrete state is never combined: its derivative
+            // at the major step would read the state before the update, and the first
+            // stage reuses it where the state after the update is due.
             let combined =
                 first_fetch.is_some() && continuous(b) && pb.xd.is_empty() && rest.is_empty();
             let last = plan.schedule.iter().rposition(|&s| s == b);
@@ -234,6 +229,7 @@ impl<'p> Exec<'p> {
             late,
             updates,
             discrete,
+            every_step,
             fetches,
         };
         exec.check(plan);
@@ -258,6 +254,35 @@ impl<'p> Exec<'p> {
             .all(|e| within(e.fetch, self.fetches.len())));
         debug_assert!(self.late.iter().all(|e| !e.xc.is_empty()));
     }
+}
+
+/// Whether the discrete state of a block of `rate` is updated at major step `k`, and
+/// the hit index its update sees: a discrete block at its sample hits, a continuous
+/// block (with discrete state) at every step, with hit `k`.
+#[inline]
+pub(crate) fn update_hit(rate: Rate, k: u64) -> Option<u64> {
+    match rate {
+        Rate::Continuous => Some(k),
+        r => r.hit(k),
+    }
+}
+
+/// Every input element with its source, per block (undriven elements keep 0).
+fn wired_inputs(plan: &Plan) -> Vec<Vec<Fetch>> {
+    plan.blocks
+        .iter()
+        .map(|pb| {
+            plan.gathers[pb.gathers.clone()]
+                .iter()
+                .flat_map(|g| {
+                    (0..g.len).map(move |i| Fetch {
+                        src: to_u32(g.src + i),
+                        dst: to_u32(g.dst + i),
+                    })
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// The block whose outputs hold each signal.
@@ -456,6 +481,45 @@ connections:
         };
         assert_eq!(fetches(&exec.major), [out("src"), out("gn"), out("one")]);
         assert_eq!(fetches(&exec.stage), [out("src")]);
+    }
+
+    /// A continuous block with discrete state (a delay): evaluated in every stage,
+    /// never held, updated at every step with hit `k`, and the reason dp45 stops at
+    /// every step.
+    #[test]
+    fn a_continuous_block_with_discrete_state_is_evaluated_in_stages_and_updated_every_step() {
+        let text = "version: 1
+sim: { dt: 0.01, stop: 1 }
+blocks:
+  - { id: src, kind: sine }
+  - { id: c, kind: constant }
+  - { id: d, kind: transport_delay, params: { delay: 0.05 } }
+  - { id: dc, kind: transport_delay, params: { delay: 0.05 } }
+  - { id: int, kind: integrator }
+  - { id: hold, kind: unit_delay }
+connections:
+  - src.y -> d.u, hold.u
+  - c.y -> dc.u
+  - d.y -> int.u
+";
+        let p = crate::compile_str(text, "exec.yaml", std::path::Path::new("."), &[])
+            .unwrap_or_else(|e| panic!("{e}"));
+        let exec = Exec::new(&p);
+        let id = |name: &str| p.block_index(name).unwrap();
+        assert_eq!(p.blocks[id("d")].rate, Rate::Continuous);
+        assert!(exec.stage.iter().any(|e| e.slot == id("d")));
+        // Not held, though its input is a constant: its output moves with the time.
+        let held = held_in_stages(&p, &wired_inputs(&p), &signal_owners(&p));
+        assert!(!held[id("dc")] && held[id("c")] && held[id("hold")]);
+        let updated: Vec<usize> = exec.updates.iter().map(|e| e.slot).collect();
+        assert!(updated.contains(&id("d")) && updated.contains(&id("hold")));
+        assert!(exec.every_step);
+        assert_eq!(exec.discrete, [p.blocks[id("hold")].rate]);
+        for k in [0, 1, 7] {
+            assert_eq!(update_hit(Rate::Continuous, k), Some(k));
+        }
+        assert_eq!(update_hit(p.blocks[id("hold")].rate, 3), Some(3));
+        assert!(!Exec::new(&plan()).every_step);
     }
 
     #[test]

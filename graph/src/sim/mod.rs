@@ -6,11 +6,15 @@
 //!    (and once at `k = 0`), otherwise its output buffer holds the last value;
 //! 2. a finiteness check of every output (the run stops naming block, port and time);
 //! 3. the recorder, when a log sample is due;
-//! 4. discrete updates of the blocks hitting at `k`, all computed from the same snapshot
-//!    and then committed together;
+//! 4. discrete updates of the blocks hitting at `k`, and of every continuous block with
+//!    discrete state (at every step, hit index `k`: a delay's history of its input), all
+//!    computed from the same snapshot and then committed together;
 //! 5. the continuous state from `t_k` to `t_{k+1}` (RK4, Euler), or to the next step at
-//!    which anything is due (Dormand-Prince, which lands exactly on it); during solver
-//!    stages only continuous blocks are evaluated, discrete outputs held (zero-order hold).
+//!    which anything is due (Dormand-Prince, which lands exactly on it; with a
+//!    continuous block with discrete state that is every step, so that its history is
+//!    sampled uniformly); during solver stages only continuous blocks are evaluated
+//!    (those with discrete state see it updated), discrete outputs held (zero-order
+//!    hold).
 //!
 //! This is Simulink's ordering: a unit delay's output at `t_k` is its input at
 //! `t_{k−1}`, and what is recorded at `t_k` is exactly what every block saw at `t_k`.
@@ -45,7 +49,7 @@ use crate::passes::plan::Plan;
 use crate::passes::rates::Rate;
 use crate::recorder::Recorder;
 use crate::spec::SolverKind;
-use exec::Exec;
+use exec::{update_hit, Exec};
 use kernel::fetch;
 pub use kernel::{Frame, Interpreted, Kernel, KernelError};
 use solver::{Adaptive, Workspace};
@@ -368,7 +372,9 @@ impl<'p, K: Kernel> Simulator<'p, K> {
         let Simulator { exec, buf, xc, .. } = self;
         let mut any = false;
         for up in &exec.updates {
-            let Some(hit) = up.rate.hit(k) else { continue };
+            let Some(hit) = update_hit(up.rate, k) else {
+                continue;
+            };
             any = true;
             fetch(
                 &exec.fetches[up.fetch.range()],
@@ -394,7 +400,7 @@ impl<'p, K: Kernel> Simulator<'p, K> {
         if any {
             // Commit together: every update above read the same snapshot of xd.
             for up in &exec.updates {
-                if up.rate.hit(k).is_some() {
+                if update_hit(up.rate, k).is_some() {
                     let xd = up.xd.range();
                     buf.xd[xd.clone()].copy_from_slice(&buf.xd_next[xd]);
                 }
@@ -403,9 +409,13 @@ impl<'p, K: Kernel> Simulator<'p, K> {
     }
 
     /// The next step after `k` at which a discrete block hits, a log sample is due, or
-    /// the run stops.
+    /// the run stops; `k + 1` when a continuous block has discrete state (a delay
+    /// samples its input at every step: the adaptive solver then steps at most `dt`).
     fn next_event(&self, k: u64) -> u64 {
         let plan = self.plan;
+        if self.exec.every_step {
+            return k + 1;
+        }
         let mut next = plan.stop_steps;
         for rate in &self.exec.discrete {
             if let Rate::Discrete { period, offset } = *rate {
@@ -577,6 +587,8 @@ mod tests {
             "diagrams/baseline_helix.yaml",
             "diagrams/demo_servo.yaml",
             "tests/fixtures/logged.yaml",
+            // Continuous delays (discrete state updated at every step) in a loop.
+            "tests/fixtures/user_and_generic_blocks.yaml",
         ] {
             for solver in ["rk4", "euler", "dp45"] {
                 let set =

@@ -2,8 +2,8 @@
 
 use crate::check;
 use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, State};
-use crate::library::delays::{snap, History, MAX_SAMPLES};
-use crate::library::shared::{broadcast, discrete_only, sample_period};
+use crate::library::delays::{continuous_delay, snap, History, MAX_SAMPLES};
+use crate::library::shared::broadcast;
 use crate::library::values::ScalarOrVector;
 use crate::params::{BuildContext, FromParams, ParamError};
 use crate::registry::KindInfo;
@@ -15,11 +15,13 @@ macro_rules! doc {
         r#"Delays its input by a fixed time, interpolating linearly between stored samples.
 
 ```text
-y(t_k) = initial                      for t_k < delay
-y(t_k) = u(t_k − delay)               for t_k ≥ delay
+y(t) = initial                        for t < delay
+y(t) = u(t − delay)                   for t ≥ delay, at every solver stage time t
 
-with delay = (n + f)·h, n whole, 0 ≤ f < 1, h the sample period:
-u(t_k − delay) = (1 − f)·u[k − n] + f·u[k − n − 1]
+with τ = t − delay = (j + f)·dt, j whole, 0 ≤ f < 1, u_j = u(j·dt) the stored samples:
+u(τ) = (1 − f)·u_j + f·u_{j+1}
+and, past the newest stored sample u_n (a delay under one step, t_n < τ ≤ t):
+u(τ) = (1 − g)·u_n + g·u(t),   g = (τ − t_n)/(t − t_n)
 ```
 
 | port | dir | width   | meaning            |
@@ -27,19 +29,22 @@ u(t_k − delay) = (1 − f)·u[k − n] + f·u[k − n − 1]
 | u    | in  | `width` | input              |
 | y    | out | `width` | input `delay` ago  |
 
-The block is discrete, like Simulink's Transport Delay run at a fixed step: the past
-inputs are kept in a ring buffer in the discrete state (`delay/h` + 2 samples, sized once
-at construction), appended at every sample hit. At each hit t_k the output is the
-buffer interpolated at t_k − delay, exact when the delay is a whole number of periods;
-between hits (the solver's stages) the simulator holds it, so continuous blocks
-downstream see the delayed signal sampled and held, and the input is only sampled at
-the hits. `initial` is a number (repeated `width` times) or a list; a list of n elements
-with `width` left at its default 1 sets the width to n. A delay longer than 10 million
-samples (buffer × width) is refused.
+The block is continuous, like Simulink's Transport Delay: its output is computed at
+every solver stage, so a continuous block downstream (an integrator, a plant) sees
+u(t − delay) at each stage time, not a value held over the step. The past inputs are
+kept in a ring buffer in the discrete state (`delay/dt` rounded up + 2 samples, sized
+once at construction, nothing allocated after), to which the simulator appends u(t_k)
+at every major step, after the outputs and before the solver step; the output is
+exact at the steps when the delay is a whole number of steps. `initial` is a number
+(repeated `width` times) or a list; a list of n elements with `width` left at its
+default 1 sets the width to n. A delay longer than 10 million samples (buffer × width)
+is refused. Under dp45 a diagram with a delay steps at dt at most (the buffer samples
+the input at every step).
 
-Feedthrough: none when delay ≥ h (the output reads only the buffer, so the block breaks
-an algebraic loop); u -> y when delay < h (y interpolates toward the current input).
-Sample time: the diagram's `sample_time`, else the base step dt (h is that period)."#
+Feedthrough: none when delay ≥ dt (the output reads only the buffer, so the block breaks
+an algebraic loop); u -> y when delay < dt (y interpolates toward the current input).
+Sample time: continuous; a discrete `sample_time` is refused (sample the output with a
+`zero_order_hold` for a held one)."#
     };
 }
 
@@ -47,10 +52,8 @@ Sample time: the diagram's `sample_time`, else the base step dt (h is that perio
 pub struct TransportDelay {
     spec: BlockSpec,
     history: History,
-    /// The delay in sample periods, `n + f`.
+    /// The delay in steps of dt.
     periods: f64,
-    n: usize,
-    f: f64,
     initial: Vec<f64>,
 }
 
@@ -73,40 +76,36 @@ impl FromParams for TransportDelay {
     type Params = TransportDelayParams;
 
     fn from_params(p: TransportDelayParams, cx: &BuildContext) -> Result<Self, ParamError> {
-        let st = discrete_only(cx, "transport_delay")?;
-        let h = sample_period(st, cx.dt).expect("a discrete sample time has a period");
+        let st = continuous_delay(cx, "transport_delay")?;
+        let dt = cx.dt;
         let delay = check::positive("delay", p.delay)?;
         let width = check::at_least_one("width", p.width)?;
         let initial = broadcast("initial", &p.initial, width)?;
         let width = initial.len();
-        let periods = snap(delay / h);
+        let periods = snap(delay / dt);
         if periods > MAX_SAMPLES as f64 {
             return Err(ParamError::new(
                 "delay",
                 format!(
-                    "{delay} s is {periods:.0} sample periods of {h} s, more than the \
-                     {MAX_SAMPLES} samples a delay may keep; shorten the delay or give the \
-                     block a longer sample_time"
+                    "{delay} s is {periods:.0} steps of dt = {dt} s, more than the \
+                     {MAX_SAMPLES} samples a delay may keep; shorten the delay or lengthen \
+                     `sim.dt`"
                 ),
             ));
         }
-        let n = periods.floor() as usize;
-        let f = periods - n as f64;
-        let history = History::new("delay", width, n + 2, h)?;
+        let history = History::new("delay", width, History::slots_for(periods), dt)?;
         let mut spec = BlockSpec::new()
             .input("u", width)
             .output("y", width)
             .discrete_states(history.len())
             .sample_time(st);
-        if n == 0 {
+        if periods < 1.0 {
             spec = spec.feedthrough("u", "y");
         }
         Ok(TransportDelay {
             spec,
             history,
             periods,
-            n,
-            f,
             initial,
         })
     }
@@ -118,15 +117,11 @@ impl Block for TransportDelay {
     }
 
     #[inline]
-    fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
-        let y = y.port(0);
-        // Fewer samples than the delay: t_k − delay is before the first hit.
-        if (self.history.stored(x.xd) as f64) < self.periods {
-            y.copy_from_slice(&self.initial);
-        } else {
-            // With n ≥ 1 `interpolate` does not read u (no feedthrough declared).
-            self.history.interpolate(x.xd, u.port(0), self.n, self.f, y);
-        }
+    fn outputs(&self, cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
+        // Without feedthrough the current input may be stale: never read it.
+        let now = (self.periods < 1.0).then(|| u.port(0));
+        self.history
+            .read(x.xd, now, cx.t, self.periods, &self.initial, y.port(0));
     }
 
     fn update(&self, _cx: &Context, _x: &State, u: &Inputs, xd_next: &mut [f64]) {
@@ -149,12 +144,13 @@ mod tests {
         }
     }
 
-    /// Drives `h` with `u(t)` at steps of `dt`, returning (t, y) at every step.
+    /// Drives `h` with `u(t)` at steps of `dt` as the simulator does (outputs at t_k,
+    /// then the update), returning (t, y) at every step.
     fn run(h: &mut Harness, dt: f64, steps: usize, u: impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
         (0..steps)
             .map(|k| {
                 let t = k as f64 * dt;
-                h.set_input("u", &[u(t)]);
+                h.set_time(t).set_input("u", &[u(t)]);
                 let y = h.output("y")[0];
                 h.step(dt);
                 (t, y)
@@ -167,10 +163,10 @@ mod tests {
         let h = Harness::of_kind("transport_delay", "{ delay: 0.01, width: 3 }").unwrap();
         assert_eq!(h.spec().inputs()[0].width, 3);
         assert_eq!(h.spec().outputs()[0].width, 3);
-        // 10 samples + 2 slots of 3, and the two counters.
-        assert_eq!(h.spec().n_discrete(), 2 + 3 * 12);
+        // 10 steps + 2 slots of 3, and the counter.
+        assert_eq!(h.spec().n_discrete(), 1 + 3 * 12);
         assert_eq!(h.spec().n_continuous(), 0);
-        assert_eq!(h.spec().sample(), SampleTime::BaseRate);
+        assert_eq!(h.spec().sample(), SampleTime::Continuous);
         assert!(!h.feedthrough("u", "y"));
         // Exactly one step: still only the buffer.
         let h = Harness::of_kind("transport_delay", "{ delay: 0.001 }").unwrap();
@@ -229,6 +225,37 @@ mod tests {
         }
     }
 
+    /// The point of a continuous delay: between the major steps (the solver's stages,
+    /// after the update of step k) the output is u(t − delay) at the stage time, not
+    /// the value of t_k held.
+    #[test]
+    fn at_stage_times_the_output_follows_the_delayed_input() {
+        let (step, delay) = (0.01, 0.05);
+        let w = 3.0;
+        let mut h = Harness::of_kind_with(
+            "transport_delay",
+            &format!("{{ delay: {delay} }}"),
+            &dt(step),
+        )
+        .unwrap();
+        run(&mut h, step, 20, |t| (w * t).sin());
+        // 20 samples stored (steps 0..19): the stages of step 19 after its update.
+        for c in [0.0, 0.25, 0.5, 1.0] {
+            let t = 19.0 * step + c * step;
+            h.set_time(t).set_step(19).set_input("u", &[f64::NAN]);
+            let y = h.output("y")[0];
+            let exact = (w * (t - delay)).sin();
+            let bound = (w * step).powi(2) / 8.0;
+            assert!((y - exact).abs() <= bound, "c = {c}: {y} vs {exact}");
+        }
+        // On a ramp the stage values are exact: half a step on, half a step of slope.
+        let mut h =
+            Harness::of_kind_with("transport_delay", "{ delay: 0.002 }", &dt(0.001)).unwrap();
+        run(&mut h, 0.001, 10, |t| 5.0 * t);
+        h.set_time(0.0095);
+        assert_relative_eq!(h.output("y")[0], 5.0 * 0.0075, epsilon = 1e-12);
+    }
+
     #[test]
     fn a_delay_under_one_step_reads_the_current_input() {
         let mut h = Harness::of_kind_with(
@@ -246,40 +273,34 @@ mod tests {
         let y = h.output("y");
         assert_relative_eq!(y[0], 0.6 * 3.0 + 0.4 * 1.0, epsilon = 1e-12);
         assert_relative_eq!(y[1], 0.6 * 6.0 + 0.4 * 2.0, epsilon = 1e-12);
+        // A stage at t = 0.0015 after the update of step 1: τ = 0.0011, a fifth of the
+        // way from the sample at 0.001 (3, 6) to the input now (5, 10).
+        h.update();
+        h.set_time(0.0015).set_input("u", &[5.0, 10.0]);
+        let y = h.output("y");
+        assert_relative_eq!(y[0], 0.8 * 3.0 + 0.2 * 5.0, epsilon = 1e-12);
+        assert_relative_eq!(y[1], 0.8 * 6.0 + 0.2 * 10.0, epsilon = 1e-12);
     }
 
     #[test]
     fn without_feedthrough_the_current_input_is_not_read() {
         let mut h = Harness::of_kind("transport_delay", "{ delay: 0.002 }").unwrap();
         for k in 0..4 {
-            h.set_input("u", &[k as f64]);
+            h.set_time(k as f64 * 0.001).set_input("u", &[k as f64]);
             h.step(0.001);
         }
-        h.set_input("u", &[f64::NAN]);
+        h.set_time(0.004).set_input("u", &[f64::NAN]);
         assert_eq!(h.output("y"), vec![2.0]);
+        // And at the end of the next step (t_5 − delay = t_3, the newest after step 4's
+        // update is t_4): still the buffer only.
+        h.set_input("u", &[4.0]);
+        h.update();
+        h.set_time(0.005).set_input("u", &[f64::NAN]);
+        assert_eq!(h.output("y"), vec![3.0]);
     }
 
     #[test]
-    fn the_diagram_sample_time_sets_the_buffer_period() {
-        let cx = BuildContext {
-            sample_time: Some(SampleTime::Discrete {
-                period: 0.01,
-                offset: 0.0,
-            }),
-            ..dt(0.001)
-        };
-        let mut h = Harness::of_kind_with("transport_delay", "{ delay: 0.05 }", &cx).unwrap();
-        assert_eq!(h.spec().n_discrete(), 2 + 7);
-        // Updates at hits only (every 10 steps): after 10 hits, y is the 5th-last one.
-        for k in 0..100 {
-            h.set_input("u", &[k as f64]);
-            h.step(0.001);
-        }
-        assert_eq!(h.output("y"), vec![50.0]);
-    }
-
-    #[test]
-    fn rejects_bad_parameters_by_field() {
+    fn rejects_bad_parameters_and_a_discrete_sample_time() {
         let err = |p: &str| Harness::of_kind("transport_delay", p).err().unwrap();
         let key = |k: &str| vec![PathSeg::Key(k.into())];
         for bad in ["0", "-1", ".nan", ".inf"] {
@@ -298,13 +319,26 @@ mod tests {
             vec![PathSeg::Key("initial".into()), PathSeg::Index(1)]
         );
         assert!(err("{ delay_s: 1 }").message.contains("unknown field"));
-        let cx = BuildContext {
-            sample_time: Some(SampleTime::Continuous),
+        let with = |st: SampleTime| BuildContext {
+            sample_time: Some(st),
             ..BuildContext::default()
         };
-        let e = Harness::of_kind_with("transport_delay", "", &cx)
-            .err()
-            .unwrap();
-        assert_eq!(e.field, key("sample_time"));
+        for st in [
+            SampleTime::BaseRate,
+            SampleTime::Discrete {
+                period: 0.01,
+                offset: 0.0,
+            },
+        ] {
+            let e = Harness::of_kind_with("transport_delay", "", &with(st))
+                .err()
+                .unwrap();
+            assert_eq!(e.field, key("sample_time"));
+            assert!(e.message.contains("continuous block"), "{}", e.message);
+        }
+        // Continuous, said explicitly, is what it is.
+        assert!(
+            Harness::of_kind_with("transport_delay", "", &with(SampleTime::Continuous)).is_ok()
+        );
     }
 }

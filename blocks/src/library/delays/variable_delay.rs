@@ -2,8 +2,8 @@
 
 use crate::check;
 use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, State};
-use crate::library::delays::{snap, History, MAX_SAMPLES};
-use crate::library::shared::{broadcast, discrete_only, sample_period};
+use crate::library::delays::{continuous_delay, snap, History, MAX_SAMPLES};
+use crate::library::shared::broadcast;
 use crate::library::values::ScalarOrVector;
 use crate::params::{BuildContext, FromParams, ParamError};
 use crate::registry::KindInfo;
@@ -15,12 +15,14 @@ macro_rules! doc {
         r#"Delays its input by the time given on its `tau` input, clamped to [0, max_delay].
 
 ```text
-d      = clamp(tau(t_k), 0, max_delay)
-y(t_k) = initial                      for t_k < d
-y(t_k) = u(t_k − d)                   for t_k ≥ d
+d    = clamp(tau(t), 0, max_delay)
+y(t) = initial                        for t < d
+y(t) = u(t − d)                       for t ≥ d, at every solver stage time t
 
-with d = (n + f)·h, n whole, 0 ≤ f < 1, h the sample period:
-u(t_k − d) = (1 − f)·u[k − n] + f·u[k − n − 1]      (u[k] the current input)
+with t − d = (j + f)·dt, j whole, 0 ≤ f < 1, u_j = u(j·dt) the stored samples:
+u(t − d) = (1 − f)·u_j + f·u_{j+1}
+and, past the newest stored sample u_n (d under one step, t_n < t − d ≤ t):
+u(t − d) = (1 − g)·u_n + g·u(t),   g = (t − d − t_n)/(t − t_n)
 ```
 
 | port | dir | width   | meaning                     |
@@ -29,16 +31,17 @@ u(t_k − d) = (1 − f)·u[k − n] + f·u[k − n − 1]      (u[k] the curren
 | tau  | in  | 1       | delay, s (every element)    |
 | y    | out | `width` | input `tau` ago             |
 
-Like `transport_delay`, the block is discrete: the past inputs are kept in a ring buffer
-in the discrete state (`max_delay/h` + 2 samples, sized once), appended at every sample
-hit; at each hit the output is the buffer interpolated at t_k − d, and the simulator
-holds it between hits. A NaN `tau` gives a NaN output. `initial` is a number (repeated
-`width` times) or a list; a list of n elements with `width` left at its default 1 sets
-the width to n.
+Like `transport_delay`, the block is continuous: its output is computed at every solver
+stage from a ring buffer of past inputs in the discrete state (`max_delay/dt` rounded
+up + 2 samples, sized once), to which the simulator appends u(t_k) at every major step,
+after the outputs and before the solver step. A NaN `tau` gives a NaN output.
+`initial` is a number (repeated `width` times) or a list; a list of n elements with
+`width` left at its default 1 sets the width to n. Under dp45 a diagram with a delay
+steps at dt at most.
 
-Feedthrough: u -> y (tau may be below one period, down to 0, where y = u) and
-tau -> y. Sample time: the diagram's `sample_time`, else the base step dt (h is that
-period)."#
+Feedthrough: u -> y (tau may be below one step, down to 0, where y = u) and tau -> y.
+Sample time: continuous; a discrete `sample_time` is refused (sample the output with a
+`zero_order_hold` for a held one)."#
     };
 }
 
@@ -47,7 +50,7 @@ pub struct VariableDelay {
     spec: BlockSpec,
     history: History,
     max_delay: f64,
-    /// 1/h, to turn seconds into sample periods.
+    /// 1/dt, to turn seconds into steps.
     rate: f64,
     initial: Vec<f64>,
 }
@@ -71,25 +74,24 @@ impl FromParams for VariableDelay {
     type Params = VariableDelayParams;
 
     fn from_params(p: VariableDelayParams, cx: &BuildContext) -> Result<Self, ParamError> {
-        let st = discrete_only(cx, "variable_delay")?;
-        let h = sample_period(st, cx.dt).expect("a discrete sample time has a period");
+        let st = continuous_delay(cx, "variable_delay")?;
+        let dt = cx.dt;
         let max_delay = check::positive("max_delay", p.max_delay)?;
         let width = check::at_least_one("width", p.width)?;
         let initial = broadcast("initial", &p.initial, width)?;
         let width = initial.len();
-        let periods = snap(max_delay / h);
+        let periods = snap(max_delay / dt);
         if periods > MAX_SAMPLES as f64 {
             return Err(ParamError::new(
                 "max_delay",
                 format!(
-                    "{max_delay} s is {periods:.0} sample periods of {h} s, more than the \
-                     {MAX_SAMPLES} samples a delay may keep; lower max_delay or give the \
-                     block a longer sample_time"
+                    "{max_delay} s is {periods:.0} steps of dt = {dt} s, more than the \
+                     {MAX_SAMPLES} samples a delay may keep; lower max_delay or lengthen \
+                     `sim.dt`"
                 ),
             ));
         }
-        // Samples up to ceil(periods) ago are read; one slot of margin.
-        let history = History::new("max_delay", width, periods.ceil() as usize + 2, h)?;
+        let history = History::new("max_delay", width, History::slots_for(periods), dt)?;
         let spec = BlockSpec::new()
             .input("u", width)
             .input_with("tau", 1, &[], "s")
@@ -102,7 +104,7 @@ impl FromParams for VariableDelay {
             spec,
             history,
             max_delay,
-            rate: 1.0 / h,
+            rate: 1.0 / dt,
             initial,
         })
     }
@@ -114,7 +116,7 @@ impl Block for VariableDelay {
     }
 
     #[inline]
-    fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
+    fn outputs(&self, cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
         let y = y.port(0);
         let tau = u.scalar(1);
         if tau.is_nan() {
@@ -122,13 +124,8 @@ impl Block for VariableDelay {
             return;
         }
         let d = snap(tau.clamp(0.0, self.max_delay) * self.rate);
-        if (self.history.stored(x.xd) as f64) < d {
-            y.copy_from_slice(&self.initial);
-        } else {
-            let n = d.floor();
-            self.history
-                .interpolate(x.xd, u.port(0), n as usize, d - n, y);
-        }
+        self.history
+            .read(x.xd, Some(u.port(0)), cx.t, d, &self.initial, y);
     }
 
     fn update(&self, _cx: &Context, _x: &State, u: &Inputs, xd_next: &mut [f64]) {
@@ -151,8 +148,8 @@ mod tests {
         assert_eq!(h.spec().inputs()[1].width, 1);
         assert_eq!(h.spec().inputs()[1].unit, "s");
         assert_eq!(h.spec().outputs()[0].width, 2);
-        assert_eq!(h.spec().n_discrete(), 2 + 2 * 12);
-        assert_eq!(h.spec().sample(), SampleTime::BaseRate);
+        assert_eq!(h.spec().n_discrete(), 1 + 2 * 12);
+        assert_eq!(h.spec().sample(), SampleTime::Continuous);
         assert!(h.feedthrough("u", "y"));
         assert!(h.feedthrough("tau", "y"));
     }
@@ -163,10 +160,12 @@ mod tests {
             Harness::of_kind("variable_delay", "{ max_delay: 0.005, initial: -1 }").unwrap();
         // A ramp u = k at step k, 20 steps stored.
         for k in 0..20 {
+            h.set_time(k as f64 * 0.001);
             h.set_input("u", &[k as f64]).set_input("tau", &[0.0]);
             assert_eq!(h.output("y"), vec![k as f64], "tau = 0: y = u");
             h.step(0.001);
         }
+        h.set_time(0.02);
         let mut y_for = |tau: f64| {
             h.set_input("u", &[20.0]).set_input("tau", &[tau]);
             h.output("y")[0]
@@ -178,6 +177,16 @@ mod tests {
         assert_eq!(y_for(1.0), 15.0);
         assert_eq!(y_for(-1.0), 20.0);
         assert!(y_for(f64::NAN).is_nan());
+        // A stage half a step later, after the update of step 20: τ = 0.0205 − 0.001 is
+        // halfway between the samples 19 and 20.
+        h.update();
+        h.set_time(0.0205)
+            .set_input("u", &[21.0])
+            .set_input("tau", &[0.001]);
+        assert_relative_eq!(h.output("y")[0], 19.5, epsilon = 1e-9);
+        // Under half a step: between the newest sample (20 at 0.020) and u now.
+        h.set_input("tau", &[0.00025]);
+        assert_relative_eq!(h.output("y")[0], 20.5, epsilon = 1e-9);
     }
 
     #[test]
@@ -188,8 +197,9 @@ mod tests {
         h.step(0.001);
         assert_eq!(h.output("y"), vec![4.0, 5.0]);
         h.step(0.001);
+        h.set_time(0.002);
         assert_eq!(h.output("y"), vec![1.0, 2.0]);
-        // Between: 1.5 steps after one stored sample is still before the start.
+        // 1.5 steps at t = 0.001 is before the start.
         let mut h = Harness::of_kind("variable_delay", "").unwrap();
         h.set_input("u", &[3.0]).set_input("tau", &[0.0015]);
         h.step(0.001);
@@ -197,7 +207,7 @@ mod tests {
     }
 
     #[test]
-    fn rejects_bad_parameters_by_field() {
+    fn rejects_bad_parameters_and_a_discrete_sample_time() {
         let err = |p: &str| Harness::of_kind("variable_delay", p).err().unwrap();
         let key = |k: &str| vec![PathSeg::Key(k.into())];
         for bad in ["0", "-0.1", ".nan", ".inf"] {
@@ -213,12 +223,13 @@ mod tests {
         assert_eq!(err("{ initial: [1, 2], width: 3 }").field, key("initial"));
         assert!(err("{ delay: 1 }").message.contains("unknown field"));
         let cx = BuildContext {
-            sample_time: Some(SampleTime::Continuous),
+            sample_time: Some(SampleTime::BaseRate),
             ..BuildContext::default()
         };
         let e = Harness::of_kind_with("variable_delay", "", &cx)
             .err()
             .unwrap();
         assert_eq!(e.field, key("sample_time"));
+        assert!(e.message.contains("continuous block"), "{}", e.message);
     }
 }
