@@ -187,3 +187,36 @@ connections:
     assert!(e.contains("continuous block"), "{e}");
     assert!(e.contains("zero_order_hold"), "{e}");
 }
+
+/// The delays' updates are the discrete blocks' updates: computed from one snapshot at
+/// step k and committed together, whichever order the blocks come in. A unit delay
+/// into a one-step transport delay and the reverse both give u(t_{k−2}) exactly.
+#[test]
+fn delay_updates_commit_together_with_the_discrete_blocks() {
+    let p = plan(
+        "version: 1
+sim: { dt: 0.001, stop: 0.1 }
+blocks:
+  - { id: td, kind: transport_delay, params: { delay: 0.001 } }
+  - { id: r, kind: ramp }
+  - { id: ud, kind: unit_delay }
+  - { id: ud2, kind: unit_delay }
+  - { id: td2, kind: transport_delay, params: { delay: 0.001 } }
+connections:
+  - r.y -> ud.u, td2.u
+  - ud.y -> td.u
+  - td2.y -> ud2.u
+",
+    );
+    let (out, rec) = run(&p);
+    assert_eq!(out.status, Status::Completed);
+    let r = series(&p, &rec, "r.y");
+    for name in ["td.y", "ud2.y"] {
+        let y = series(&p, &rec, name);
+        assert_eq!(y[0].1, 0.0);
+        assert_eq!(y[1].1, 0.0);
+        for k in 2..y.len() {
+            assert_eq!(y[k].1, r[k - 2].1, "{name} at step {k}");
+        }
+    }
+}

@@ -10,7 +10,8 @@ use crate::source::Sources;
 /// When a block is evaluated, in steps of `dt`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Rate {
-    /// At every solver stage.
+    /// At every solver stage; a continuous block's discrete state (a delay's history),
+    /// if it has any, is updated at every major step.
     Continuous,
     /// At steps `k` with `k ≥ offset` and `(k − offset) mod period = 0`.
     Discrete {

@@ -12,7 +12,7 @@ pub enum Look {
     Plain,
     /// Discrete (dashed).
     Discrete,
-    /// Continuous with state (bold).
+    /// Continuous with state, continuous or discrete (bold).
     Stateful,
 }
 
@@ -99,7 +99,11 @@ impl View {
                     kind: pb.kind.to_string(),
                     look: match pb.rate {
                         Rate::Discrete { .. } => Look::Discrete,
-                        Rate::Continuous if !pb.xc.is_empty() => Look::Stateful,
+                        // A delay's history (discrete state of a continuous block)
+                        // is state too.
+                        Rate::Continuous if !pb.xc.is_empty() || !pb.xd.is_empty() => {
+                            Look::Stateful
+                        }
                         Rate::Continuous => Look::Plain,
                     },
                     inputs: spec.inputs().iter().map(|p| p.name.clone()).collect(),
