@@ -1,35 +1,20 @@
 //! The `ferrolink` binary end to end: exit codes, logs, inspect, export, rerun, graph.
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
-fn ferrolink(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ferrolink"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("the ferrolink binary runs")
-}
+use common::{root, text};
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
+fn ferrolink(args: &[&str]) -> Output {
+    common::ferrolink_in(&root(), args)
 }
 
 fn tmp(name: &str) -> String {
     let dir = std::env::temp_dir().join(format!("ferrolink-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name).display().to_string()
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
 }
 
 #[test]

@@ -2,33 +2,13 @@
 //! played back by another diagram, and that run rerun from its log alone, in another
 //! folder, after every input file is gone.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+
+use std::path::Path;
+
+use common::{ferrolink_in as ferrolink, root, text};
 
 use ferrolink_graph::mcap_log::read::LogReader;
-
-fn ferrolink(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_ferrolink"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("the ferrolink binary runs")
-}
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
-}
-
-fn text(o: &Output) -> String {
-    format!(
-        "{}{}",
-        String::from_utf8_lossy(&o.stdout),
-        String::from_utf8_lossy(&o.stderr)
-    )
-}
 
 /// The values of every message of `topic`, as bits.
 fn channel_bits(log: &Path, topic: &str) -> Vec<(u64, Vec<u64>)> {

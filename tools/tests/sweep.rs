@@ -1,8 +1,12 @@
 //! `ferrolink sweep` end to end: the summary files, determinism across job counts, per-
 //! case logs that rerun, sharded sweeps merged by `--collect`, and the errors.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
+
+use common::root;
 
 const SERVO: &str = "tools/tests/data/noisy_servo.yaml";
 
@@ -20,13 +24,6 @@ fn spawn(args: &[&str]) -> std::process::Child {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .expect("the ferrolink binary starts")
-}
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .unwrap()
-        .to_path_buf()
 }
 
 /// A fresh folder for one test.

@@ -194,6 +194,17 @@ pub(crate) struct Canonical {
     pub d: f64,
 }
 
+/// y = c·x + d·u of a canonical form, continuous or discrete: u is read only when there
+/// is a direct term (without feedthrough the input may be stale, so it is not read).
+#[inline]
+pub(crate) fn canonical_output(c: &[f64], d: f64, x: &[f64], u: &crate::contract::Inputs) -> f64 {
+    let mut s: f64 = c.iter().zip(x).map(|(c, x)| c * x).sum();
+    if d != 0.0 {
+        s += d * u.scalar(0);
+    }
+    s
+}
+
 /// Validates `num` and `den` (highest power first, `den[0]` ≠ 0, proper; leading zeros
 /// of `num` dropped) and realises `num/den` in controllable canonical form. Errors name
 /// `num` or `den`.

@@ -1,7 +1,7 @@
 //! The `discrete_transfer_function` block: a SISO rational function `num(z)/den(z)`.
 
 use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, State};
-use crate::library::shared::{canonical_form, discrete_only, Canonical};
+use crate::library::shared::{canonical_form, canonical_output, discrete_only, Canonical};
 use crate::params::{BuildContext, FromParams, ParamError};
 use crate::registry::KindInfo;
 
@@ -89,12 +89,7 @@ impl Block for DiscreteTransferFunction {
 
     #[inline]
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
-        let mut s: f64 = self.c.iter().zip(x.xd).map(|(c, x)| c * x).sum();
-        // Without feedthrough u may be stale: do not read it at all.
-        if self.d != 0.0 {
-            s += self.d * u.scalar(0);
-        }
-        y.set(0, s);
+        y.set(0, canonical_output(&self.c, self.d, x.xd, u));
     }
 
     fn update(&self, _cx: &Context, x: &State, u: &Inputs, xd_next: &mut [f64]) {

@@ -1,7 +1,7 @@
 //! The `transfer_function` block: a SISO rational transfer function `num(s)/den(s)`.
 
 use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, SampleTime, State};
-use crate::library::shared::{canonical_form, continuous_only, Canonical};
+use crate::library::shared::{canonical_form, canonical_output, continuous_only, Canonical};
 use crate::params::{BuildContext, FromParams, ParamError};
 use crate::registry::KindInfo;
 
@@ -88,12 +88,7 @@ impl Block for TransferFunction {
 
     #[inline]
     fn outputs(&self, _cx: &Context, x: &State, u: &Inputs, y: &mut Outputs) {
-        let mut s: f64 = self.c.iter().zip(x.xc).map(|(c, x)| c * x).sum();
-        // Without feedthrough u may be stale: do not read it at all.
-        if self.d != 0.0 {
-            s += self.d * u.scalar(0);
-        }
-        y.set(0, s);
+        y.set(0, canonical_output(&self.c, self.d, x.xc, u));
     }
 
     #[inline]
