@@ -88,7 +88,44 @@ pub fn strictly_increasing(field: &str, v: &[f64]) -> Result<(), ParamError> {
     strictly_increasing_at(&[PathSeg::Key(field.into())], v)
 }
 
-/// `n` must be ≥ 1 (a port width, a count).
+/// The most elements one port, one block's state vector or one size parameter may have:
+/// 2^20 = 1,048,576.
+///
+/// Widths are checked against it before anything is allocated, because a port allocates a
+/// label per element and the plan buffers per element: a typo such as `width: 1e11` must be
+/// a located error, not an allocation failure that aborts the process. A million elements
+/// per port (8 MiB of `f64`, plus its labels) is far above any vehicle or controller
+/// diagram and still leaves room for a whole-plan budget (see the graph crate's plan pass),
+/// which bounds the sum over all blocks.
+pub const MAX_WIDTH: usize = 1 << 20;
+
+/// `n` must be a port width or size: ≥ 1 and at most [`MAX_WIDTH`].
+pub fn width(field: &str, n: usize) -> Result<usize, ParamError> {
+    if n == 0 {
+        Err(ParamError::new(field, "must be at least 1"))
+    } else {
+        at_most_max_width(field, n)
+    }
+}
+
+/// `n` (a width, a size, a sum of widths) must be at most [`MAX_WIDTH`]; 0 is allowed.
+pub fn at_most_max_width(field: &str, n: usize) -> Result<usize, ParamError> {
+    if n <= MAX_WIDTH {
+        Ok(n)
+    } else {
+        Err(ParamError::new(field, too_wide(n)))
+    }
+}
+
+/// The message for a width `n` above [`MAX_WIDTH`].
+pub fn too_wide(n: usize) -> String {
+    format!(
+        "is {n} elements, above the limit of {MAX_WIDTH} (2^20) elements per port or \
+         block; a width this large is usually a typo"
+    )
+}
+
+/// `n` must be ≥ 1 (a count). For a port width use [`width`], which also bounds it.
 pub fn at_least_one(field: &str, n: usize) -> Result<usize, ParamError> {
     if n >= 1 {
         Ok(n)
@@ -203,5 +240,20 @@ mod tests {
         let e = strictly_increasing_at(&path, &[0.0, f64::NAN]).unwrap_err();
         assert_eq!(e.field.last(), Some(&PathSeg::Index(1)));
         assert_eq!(e.field.len(), 3);
+    }
+
+    #[test]
+    fn widths_are_bounded() {
+        assert_eq!(width("width", 1).unwrap(), 1);
+        assert_eq!(width("width", MAX_WIDTH).unwrap(), MAX_WIDTH);
+        assert!(width("width", 0)
+            .unwrap_err()
+            .message
+            .contains("at least 1"));
+        let e = width("width", 100_000_000_000).unwrap_err();
+        assert_eq!(e.field, vec![PathSeg::Key("width".into())]);
+        assert!(e.message.contains("100000000000") && e.message.contains("1048576"));
+        assert!(at_most_max_width("widths", 0).is_ok());
+        assert!(at_most_max_width("widths", MAX_WIDTH + 1).is_err());
     }
 }

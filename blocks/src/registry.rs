@@ -240,6 +240,65 @@ mod tests {
         assert!(checked >= 10, "only {checked} kinds with continuous state");
     }
 
+    /// Every kind with a width parameter refuses a huge one with an error naming it,
+    /// before a port (one label per element) or a buffer is allocated: the process must
+    /// not abort on `width: 1e11`.
+    #[test]
+    fn every_kind_refuses_a_huge_width_without_allocating_it() {
+        use crate::params::PathSeg;
+        let huge = 100_000_000_000u64;
+        let mut checked = Vec::new();
+        for k in kinds() {
+            let names: Vec<&str> = (k.params)().iter().map(|p| p.name).collect();
+            let (yaml, field) = if names.contains(&"width") {
+                (format!("{{ width: {huge} }}"), "width")
+            } else if names.contains(&"widths") {
+                (format!("{{ widths: [1, {huge}] }}"), "widths")
+            } else if names.contains(&"inputs") {
+                (format!("{{ inputs: {{ u: {huge} }} }}"), "inputs")
+            } else {
+                continue;
+            };
+            let params: serde_yaml::Value = serde_yaml::from_str(&yaml).unwrap();
+            let e = match (k.build)(&params, &BuildContext::default()) {
+                Ok(_) => panic!("{}: {yaml} was accepted", k.name),
+                Err(e) => e,
+            };
+            assert_eq!(
+                e.field.first(),
+                Some(&PathSeg::Key(field.into())),
+                "{}: {e}",
+                k.name
+            );
+            assert!(e.message.contains("1048576"), "{}: {}", k.name, e.message);
+            checked.push(k.name);
+        }
+        // The limit is one constant: a width within it is accepted by the same kinds.
+        assert!(checked.len() >= 30, "only {checked:?}");
+        for name in ["gain", "mux", "expression", "ode"] {
+            assert!(checked.contains(&name), "{name} not checked: {checked:?}");
+        }
+    }
+
+    #[test]
+    fn sums_of_widths_are_bounded_too() {
+        let max = crate::check::MAX_WIDTH;
+        for (kind, yaml) in [
+            ("mux", format!("{{ widths: [{max}, 1] }}")),
+            ("demux", format!("{{ widths: [1, {max}] }}")),
+            (
+                "expression",
+                format!("{{ inputs: {{ a: {max}, b: 1 }}, outputs: {{ y: \"a[0]\" }} }}"),
+            ),
+        ] {
+            let params: serde_yaml::Value = serde_yaml::from_str(&yaml).unwrap();
+            let e = (find_kind(kind).unwrap().build)(&params, &BuildContext::default())
+                .err()
+                .unwrap_or_else(|| panic!("{kind}: {yaml} accepted"));
+            assert!(e.message.contains("1048577"), "{kind}: {}", e.message);
+        }
+    }
+
     #[test]
     fn every_kind_builds_with_its_defaults() {
         for k in kinds()

@@ -73,6 +73,13 @@ pub(crate) fn declare_inputs(
     for (port, (name, v)) in entries("inputs", m)?.into_iter().enumerate() {
         let width = match v.as_u64() {
             Some(0) => return Err(at(&["inputs", name], "the width must be at least 1")),
+            // Bounded before any port or label is allocated for it.
+            Some(w) if w > crate::check::MAX_WIDTH as u64 => {
+                return Err(at(
+                    &["inputs", name],
+                    format!("the width {}", crate::check::too_wide(w as usize)),
+                ))
+            }
             Some(w) => w as usize,
             None => {
                 return Err(at(
@@ -89,6 +96,16 @@ pub(crate) fn declare_inputs(
         declare(scope, "inputs", name, s)?;
         ports.push((name.to_string(), width));
         offset += width;
+        // The inputs are one concatenated buffer: its total is bounded like one port.
+        if offset > crate::check::MAX_WIDTH {
+            return Err(at(
+                &["inputs", name],
+                format!(
+                    "the inputs up to this one {}",
+                    crate::check::too_wide(offset)
+                ),
+            ));
+        }
     }
     Ok(ports)
 }

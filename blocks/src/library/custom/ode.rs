@@ -94,6 +94,9 @@ impl FromParams for Ode {
                     .with_help("a block without state is an `expression`"),
             );
         }
+        // One entry per state, so the YAML bounds it already; checked so every size goes
+        // through the same limit.
+        crate::check::at_most_max_width("states", states.len())?;
         let mut x0 = Vec::with_capacity(states.len());
         for (i, (name, v)) in states.iter().enumerate() {
             x0.push(number(&["states", name], v)?);

@@ -79,7 +79,7 @@ impl FromParams for TransportDelay {
         let st = continuous_delay(cx, "transport_delay")?;
         let dt = cx.dt;
         let delay = check::positive("delay", p.delay)?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let initial = broadcast("initial", &p.initial, width)?;
         let width = initial.len();
         let periods = snap(delay / dt);

@@ -77,7 +77,7 @@ impl FromParams for VariableDelay {
         let st = continuous_delay(cx, "variable_delay")?;
         let dt = cx.dt;
         let max_delay = check::positive("max_delay", p.max_delay)?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let initial = broadcast("initial", &p.initial, width)?;
         let width = initial.len();
         let periods = snap(max_delay / dt);

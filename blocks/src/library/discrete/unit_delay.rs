@@ -56,7 +56,7 @@ impl FromParams for UnitDelay {
 
     fn from_params(p: UnitDelayParams, cx: &BuildContext) -> Result<Self, ParamError> {
         let st = discrete_only(cx, "unit_delay")?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let x0 = broadcast("x0", &p.x0, width)?;
         let n = x0.len();
         let spec = BlockSpec::new()

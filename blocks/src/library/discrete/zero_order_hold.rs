@@ -50,7 +50,7 @@ impl FromParams for ZeroOrderHold {
 
     fn from_params(p: ZeroOrderHoldParams, cx: &BuildContext) -> Result<Self, ParamError> {
         let st = discrete_only(cx, "zero_order_hold")?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let spec = BlockSpec::new()
             .input("u", width)
             .output("y", width)

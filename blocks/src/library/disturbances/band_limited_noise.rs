@@ -63,7 +63,7 @@ impl FromParams for BandLimitedNoise {
     fn from_params(p: BandLimitedNoiseParams, cx: &BuildContext) -> Result<Self, ParamError> {
         let noise_power = check::non_negative("noise_power", p.noise_power)?;
         let st = held_for(cx, "band_limited_noise", p.period)?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let spec = BlockSpec::new().output("d", width).sample_time(st);
         Ok(BandLimitedNoise {
             spec,

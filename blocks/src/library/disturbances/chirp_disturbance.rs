@@ -78,7 +78,7 @@ impl FromParams for ChirpDisturbance {
         let f0 = check::finite("f0", p.f0)?;
         let f1 = check::finite("f1", p.f1)?;
         let sweep_time = check::positive("sweep_time", p.sweep_time)?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let spec = BlockSpec::new()
             .output("d", width)
             .sample_time(cx.sample_time_or(SampleTime::Continuous));

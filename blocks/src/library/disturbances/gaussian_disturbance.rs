@@ -66,7 +66,7 @@ impl FromParams for GaussianDisturbance {
         let mean = check::finite("mean", p.mean)?;
         let variance = check::non_negative("variance", p.variance)?;
         let st = held_for(cx, "gaussian_disturbance", p.period)?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let spec = BlockSpec::new().output("d", width).sample_time(st);
         Ok(GaussianDisturbance {
             spec,

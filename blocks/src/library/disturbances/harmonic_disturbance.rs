@@ -74,7 +74,7 @@ impl FromParams for HarmonicDisturbance {
         check::all_finite("xi0", &p.xi0)?;
         check::length("pi", &p.pi, 2)?;
         check::all_finite("pi", &p.pi)?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let spec = BlockSpec::new()
             .output("d", width)
             .continuous_states(2)

@@ -58,7 +58,7 @@ impl FromParams for StepDisturbance {
     fn from_params(p: StepDisturbanceParams, cx: &BuildContext) -> Result<Self, ParamError> {
         let kappa = check::finite("kappa", p.kappa)?;
         let t_y = check::finite("t_y", p.t_y)?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let spec = BlockSpec::new()
             .output("d", width)
             .sample_time(cx.sample_time_or(SampleTime::Continuous));

@@ -71,7 +71,7 @@ impl FromParams for UniformDisturbance {
             ));
         }
         let st = held_for(cx, "uniform_disturbance", p.period)?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let spec = BlockSpec::new().output("d", width).sample_time(st);
         Ok(UniformDisturbance {
             spec,

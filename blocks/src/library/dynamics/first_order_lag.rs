@@ -63,7 +63,7 @@ impl FromParams for FirstOrderLag {
         let st = continuous_only(cx, "first_order_lag")?;
         let tau = check::positive("tau", p.tau)?;
         let gain = check::finite("gain", p.gain)?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let x0 = broadcast("x0", &p.x0, width)?;
         let n = x0.len();
         let spec = BlockSpec::new()

@@ -55,7 +55,7 @@ impl FromParams for Integrator {
 
     fn from_params(p: IntegratorParams, cx: &BuildContext) -> Result<Self, ParamError> {
         let st = continuous_only(cx, "integrator")?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let x0 = broadcast("x0", &p.x0, width)?;
         let n = x0.len();
         let spec = BlockSpec::new()

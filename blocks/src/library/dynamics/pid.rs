@@ -105,7 +105,7 @@ impl FromParams for Pid {
                 format!("must be greater than `u_min` ({u_min}), got {u_max}"),
             ));
         }
-        let n = check::at_least_one("width", p.width)?;
+        let n = check::width("width", p.width)?;
         let feedthrough = kp != 0.0 || kd != 0.0;
         let mut spec = BlockSpec::new()
             .input("e", n)

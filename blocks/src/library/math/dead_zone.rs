@@ -54,7 +54,7 @@ impl FromParams for DeadZone {
     fn from_params(p: DeadZoneParams, cx: &BuildContext) -> Result<Self, ParamError> {
         let start = check::finite("start", p.start)?;
         let end = check::finite("end", p.end)?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         if start > end {
             return Err(ParamError::new(
                 "end",

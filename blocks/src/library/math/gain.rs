@@ -53,7 +53,7 @@ impl FromParams for Gain {
     fn from_params(p: GainParams, cx: &BuildContext) -> Result<Self, ParamError> {
         let (k, scalar, n_in, n_out) = match &p.k {
             ScalarOrMatrix::Scalar(k) => {
-                check::at_least_one("width", p.width)?;
+                check::width("width", p.width)?;
                 (vec![check::finite("k", *k)?], true, p.width, p.width)
             }
             ScalarOrMatrix::Matrix(rows) => {

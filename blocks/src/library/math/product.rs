@@ -49,7 +49,7 @@ impl FromParams for Product {
     type Params = ProductParams;
 
     fn from_params(p: ProductParams, cx: &BuildContext) -> Result<Self, ParamError> {
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         if p.ops.is_empty() {
             return Err(ParamError::new(
                 "ops",

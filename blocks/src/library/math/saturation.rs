@@ -54,7 +54,7 @@ impl FromParams for Saturation {
     type Params = SaturationParams;
 
     fn from_params(p: SaturationParams, cx: &BuildContext) -> Result<Self, ParamError> {
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         if p.lower.is_nan() || p.lower == f64::INFINITY {
             return Err(ParamError::new(
                 "lower",

@@ -46,7 +46,7 @@ impl FromParams for Sign {
     type Params = SignParams;
 
     fn from_params(p: SignParams, cx: &BuildContext) -> Result<Self, ParamError> {
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let spec = BlockSpec::new()
             .input("u", width)
             .output("y", width)

@@ -48,7 +48,7 @@ impl FromParams for Sum {
     type Params = SumParams;
 
     fn from_params(p: SumParams, cx: &BuildContext) -> Result<Self, ParamError> {
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         if p.signs.is_empty() {
             return Err(ParamError::new(
                 "signs",

@@ -50,7 +50,7 @@ impl FromParams for Quantizer {
 
     fn from_params(p: QuantizerParams, cx: &BuildContext) -> Result<Self, ParamError> {
         let interval = check::positive("interval", p.interval)?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let spec = BlockSpec::new()
             .input("u", width)
             .output("y", width)

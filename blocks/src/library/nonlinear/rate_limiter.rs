@@ -78,7 +78,7 @@ impl FromParams for RateLimiter {
                 format!("must be < 0 (or -.inf for no limit), got {}", p.falling),
             ));
         }
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let initial = broadcast("initial", &p.initial, width)?;
         let n = initial.len();
         let spec = BlockSpec::new()

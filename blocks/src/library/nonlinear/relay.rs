@@ -83,7 +83,7 @@ impl FromParams for Relay {
         }
         let on_value = check::finite("on_value", p.on_value)?;
         let off_value = check::finite("off_value", p.off_value)?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let spec = BlockSpec::new()
             .input("u", width)
             .output("y", width)

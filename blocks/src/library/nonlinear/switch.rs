@@ -76,7 +76,7 @@ impl FromParams for Switch {
 
     fn from_params(p: SwitchParams, cx: &BuildContext) -> Result<Self, ParamError> {
         let threshold = check::finite("threshold", p.threshold)?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let spec = BlockSpec::new()
             .input("u1", width)
             .input("c", 1)

@@ -1,5 +1,6 @@
 //! The `demux` block: splits one vector into consecutive pieces.
 
+use crate::check;
 use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, SampleTime, State};
 use crate::params::{BuildContext, FromParams, ParamError};
 use crate::registry::KindInfo;
@@ -49,8 +50,22 @@ impl FromParams for Demux {
                 "must list at least one output width, e.g. [1, 1]",
             ));
         }
-        if let Some(i) = p.widths.iter().position(|&w| w == 0) {
-            return Err(ParamError::at_index("widths", i, "must be at least 1"));
+        for (i, &w) in p.widths.iter().enumerate() {
+            if let Err(e) = check::width("widths", w) {
+                return Err(ParamError::at_index("widths", i, e.message));
+            }
+        }
+        // Each entry is bounded, but the concatenated port is their sum: bound that too,
+        // with a sum that cannot overflow (each entry is at most MAX_WIDTH).
+        let total: usize = p.widths.iter().sum();
+        if total > check::MAX_WIDTH {
+            return Err(ParamError::new(
+                "widths",
+                format!(
+                    "add up to the width of the input `u`, which {}",
+                    check::too_wide(total)
+                ),
+            ));
         }
         let mut spec = BlockSpec::new().input("u", p.widths.iter().sum());
         for (i, &w) in p.widths.iter().enumerate() {

@@ -1,5 +1,6 @@
 //! The `mux` block: concatenates its inputs into one vector.
 
+use crate::check;
 use crate::contract::{Block, BlockSpec, Context, Inputs, Outputs, SampleTime, State};
 use crate::params::{BuildContext, FromParams, ParamError};
 use crate::registry::KindInfo;
@@ -49,8 +50,22 @@ impl FromParams for Mux {
                 "must list at least one input width, e.g. [1, 1]",
             ));
         }
-        if let Some(i) = p.widths.iter().position(|&w| w == 0) {
-            return Err(ParamError::at_index("widths", i, "must be at least 1"));
+        for (i, &w) in p.widths.iter().enumerate() {
+            if let Err(e) = check::width("widths", w) {
+                return Err(ParamError::at_index("widths", i, e.message));
+            }
+        }
+        // Each entry is bounded, but the concatenated port is their sum: bound that too,
+        // with a sum that cannot overflow (each entry is at most MAX_WIDTH).
+        let total: usize = p.widths.iter().sum();
+        if total > check::MAX_WIDTH {
+            return Err(ParamError::new(
+                "widths",
+                format!(
+                    "add up to the width of the output `y`, which {}",
+                    check::too_wide(total)
+                ),
+            ));
         }
         let mut spec = BlockSpec::new();
         for (i, &w) in p.widths.iter().enumerate() {

@@ -47,7 +47,7 @@ impl FromParams for Select {
     type Params = SelectParams;
 
     fn from_params(p: SelectParams, cx: &BuildContext) -> Result<Self, ParamError> {
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         if p.indices.is_empty() {
             return Err(ParamError::new(
                 "indices",

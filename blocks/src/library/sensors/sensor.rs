@@ -106,7 +106,7 @@ impl FromParams for Sensor {
     type Params = SensorParams;
 
     fn from_params(p: SensorParams, cx: &BuildContext) -> Result<Self, ParamError> {
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let st = held_for(cx, "sensor", p.period)?;
         // The width: `width`, or at its default 1 the length of the lists given.
         let list_len = |v: &ScalarOrVector| match v {

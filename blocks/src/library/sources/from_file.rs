@@ -116,6 +116,8 @@ impl FromFile {
                 "the file has no value columns: there is nothing to play back",
             ));
         }
+        // The table is already in memory, but the output port is one more copy per sample.
+        crate::check::at_most_max_width("columns", table.width())?;
         let labels: Vec<&str> = table.names().iter().map(String::as_str).collect();
         let spec = BlockSpec::new()
             .output_with("y", table.width(), &labels, "")

@@ -55,7 +55,7 @@ impl FromParams for Ramp {
         let slope = check::finite("slope", p.slope)?;
         let start = check::finite("start", p.start)?;
         let initial = check::finite("initial", p.initial)?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let spec = BlockSpec::new()
             .output("y", width)
             .sample_time(cx.sample_time_or(SampleTime::Continuous));

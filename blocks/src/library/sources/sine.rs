@@ -60,7 +60,7 @@ impl FromParams for Sine {
         let frequency = check::finite("frequency", p.frequency)?;
         let phase = check::finite("phase", p.phase)?;
         let bias = check::finite("bias", p.bias)?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let spec = BlockSpec::new()
             .output("y", width)
             .sample_time(cx.sample_time_or(SampleTime::Continuous));

@@ -58,7 +58,7 @@ impl FromParams for Step {
         let time = check::finite("time", p.time)?;
         let before = check::finite("before", p.before)?;
         let after = check::finite("after", p.after)?;
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let spec = BlockSpec::new()
             .output("y", width)
             .sample_time(cx.sample_time_or(SampleTime::Continuous));

@@ -154,7 +154,7 @@ impl FromParams for LookupTable {
                 (rows, cols, table.concat())
             }
         };
-        let width = check::at_least_one("width", p.width)?;
+        let width = check::width("width", p.width)?;
         let mut spec = BlockSpec::new().input("u", width);
         if !cols.is_empty() {
             spec = spec.input("v", width);
