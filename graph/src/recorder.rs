@@ -97,9 +97,11 @@ impl Recorder for MemoryRecorder {
 
     fn begin(&mut self, plan: &Plan) -> Result<(), RecordError> {
         self.width = plan.n_signals;
-        let n = (plan.stop_steps / self.every + 1) as usize;
+        // A hint only: capped so a long run grows the log as it goes instead of asking
+        // for all of it up front (stop_steps may reach spec::MAX_STEPS).
+        let n = (plan.stop_steps / self.every + 1).min(1 << 16) as usize;
         self.steps.reserve(n);
-        self.data.reserve(n * self.width);
+        self.data.reserve(n.saturating_mul(self.width).min(1 << 24));
         Ok(())
     }
 

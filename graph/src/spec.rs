@@ -53,6 +53,66 @@ pub struct SimSpec {
     pub seed: u64,
 }
 
+/// The most base steps a run may have: 2^40 ≈ 1.1·10^12.
+///
+/// The step counter is a `u64` and the time is `t = k·dt` with `k` converted to `f64`,
+/// which is exact only up to 2^53; near 2^52 two consecutive steps would no longer have
+/// distinct times. 2^40 keeps every step at least 2^12 ulps of `t` apart, so the grid, the
+/// sample-time hits and the logged times stay exact enough, and it is also a practical
+/// bound: at a few million steps per second (a small diagram) 2^40 steps take days, so a
+/// larger count is a mistake in `dt` or `stop` (e.g. `dt: 1e-300, stop: 1e300`), not a
+/// run that would ever end.
+pub const MAX_STEPS: u64 = 1 << 40;
+
+/// Which `sim` field is wrong, and why.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SimFieldError {
+    /// `dt` or `stop`.
+    pub field: &'static str,
+    /// The message, naming the field.
+    pub message: String,
+}
+
+/// Checks `dt` and `stop` and returns the run's length in base steps: `dt` must be a
+/// finite, normal (not subnormal) number > 0, `stop` finite and ≥ 0, and `stop/dt` at
+/// most [`MAX_STEPS`]. Shared by the parse pass (errors at `sim.dt`/`sim.stop`) and the
+/// `--set sim.*` overrides, so neither can start a run that never ends.
+pub fn sim_steps(dt: f64, stop: f64) -> Result<u64, SimFieldError> {
+    let err = |field, message: String| Err(SimFieldError { field, message });
+    if !(dt.is_finite() && dt > 0.0) {
+        return err("dt", "`dt` must be a finite number of seconds > 0".into());
+    }
+    if !dt.is_normal() {
+        // A subnormal has fewer than 53 significant bits: k·dt is no longer exact.
+        return err(
+            "dt",
+            format!(
+                "`dt` = {dt:e} s is subnormal (below {:e}): too small to step with",
+                f64::MIN_POSITIVE
+            ),
+        );
+    }
+    if !(stop.is_finite() && stop >= 0.0) {
+        return err(
+            "stop",
+            "`stop` must be a finite number of seconds >= 0".into(),
+        );
+    }
+    let steps = (stop / dt).round();
+    // Also catches stop/dt = inf (`dt: 1e-300, stop: 1e300`).
+    if steps.is_nan() || steps > MAX_STEPS as f64 {
+        return err(
+            "stop",
+            format!(
+                "`stop` / `dt` = {stop:e} s / {dt:e} s = {steps:.3e} steps, above the limit of \
+                 {MAX_STEPS} (2^40) steps: the run would not end and its times k·dt would not \
+                 be exact"
+            ),
+        );
+    }
+    Ok(steps as u64)
+}
+
 fn default_solver() -> SolverKind {
     SolverKind::Rk4
 }
@@ -250,4 +310,29 @@ pub struct Doc {
     pub report: Option<crate::report_spec::ReportSpec>,
     /// `expect` (test cases only; kept raw for the test runner).
     pub expect: Option<serde_yaml::Value>,
+}
+
+#[cfg(test)]
+mod step_limit_tests {
+    use super::*;
+
+    #[test]
+    fn steps_are_bounded_and_dt_normal() {
+        assert_eq!(sim_steps(0.001, 10.0), Ok(10_000));
+        assert_eq!(sim_steps(0.001, 0.0), Ok(0));
+        let e = sim_steps(1e-300, 1e300).unwrap_err();
+        assert_eq!(e.field, "stop");
+        assert!(e.message.contains("2^40"), "{}", e.message);
+        assert_eq!(sim_steps(1e-310, 1.0).unwrap_err().field, "dt");
+        assert!(sim_steps(1e-310, 1.0)
+            .unwrap_err()
+            .message
+            .contains("subnormal"));
+        assert_eq!(sim_steps(-1.0, 1.0).unwrap_err().field, "dt");
+        assert_eq!(sim_steps(f64::NAN, 1.0).unwrap_err().field, "dt");
+        assert_eq!(sim_steps(0.1, f64::INFINITY).unwrap_err().field, "stop");
+        // The limit itself is a legal run; one step more is not.
+        assert_eq!(sim_steps(1.0, MAX_STEPS as f64), Ok(MAX_STEPS));
+        assert!(sim_steps(1.0, (MAX_STEPS + 1) as f64).is_err());
+    }
 }

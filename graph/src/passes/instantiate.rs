@@ -220,15 +220,24 @@ impl Walker<'_> {
             return sim;
         }
         match serde_path_to_error::deserialize::<_, SimSpec>(value) {
-            Ok(s) if s.dt.is_finite() && s.dt > 0.0 && s.stop.is_finite() && s.stop >= 0.0 => s,
-            Ok(_) => {
-                let arg = &touched[0].arg;
-                self.errors.push(Diagnostic::on_command_line(
-                    arg,
-                    "`sim.dt` must be > 0 and `sim.stop` >= 0",
-                ));
-                sim
-            }
+            Ok(s) => match crate::spec::sim_steps(s.dt, s.stop) {
+                Ok(_) => s,
+                Err(e) => {
+                    // The argument that set the field at fault, else the first one.
+                    let arg = touched
+                        .iter()
+                        .find(|o| matches!(&o.target, Target::Sim(f) if f == e.field))
+                        .unwrap_or(&touched[0]);
+                    let message = if e.message.contains("must be a finite") {
+                        "`sim.dt` must be > 0 and `sim.stop` >= 0".to_string()
+                    } else {
+                        format!("sim: {}", e.message)
+                    };
+                    self.errors
+                        .push(Diagnostic::on_command_line(&arg.arg, message));
+                    sim
+                }
+            },
             Err(e) => {
                 let field = e.path().to_string();
                 let arg = touched

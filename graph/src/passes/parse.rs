@@ -321,24 +321,21 @@ fn parse_sim(cx: &mut Ctx, v: &Value) -> Option<SimSpec> {
     let path = [key("sim")];
     let sim: SimSpec = cx.typed(v, &path, "`sim`")?;
     let mut ok = true;
+    // dt, stop and the step count they make, shared with `--set sim.*`.
+    if let Err(e) = crate::spec::sim_steps(sim.dt, sim.stop) {
+        let too_long = e.message.contains("steps, above");
+        let d = cx.err(&[key("sim"), key(e.field)], false, e.message);
+        if too_long {
+            d.notes.push("help: raise `dt` or lower `stop`".into());
+        }
+        ok = false;
+    }
     let mut check = |cx: &mut Ctx, name: &str, good: bool, msg: &str| {
         if !good {
             cx.err(&[key("sim"), key(name)], false, msg.to_string());
             ok = false;
         }
     };
-    check(
-        cx,
-        "dt",
-        sim.dt.is_finite() && sim.dt > 0.0,
-        "`dt` must be a finite number of seconds > 0",
-    );
-    check(
-        cx,
-        "stop",
-        sim.stop.is_finite() && sim.stop >= 0.0,
-        "`stop` must be a finite number of seconds >= 0",
-    );
     check(
         cx,
         "rtol",

@@ -143,6 +143,133 @@ impl Plan {
     }
 }
 
+/// The most memory a plan may need, by [`PlanBytes`]: 8 GiB.
+///
+/// A fixed figure rather than a fraction of the machine's memory, so `ferrolink check`
+/// gives the same verdict on a laptop and in CI; 8 GiB is a billion `f64` of state and
+/// signals, orders of magnitude above any diagram meant to run, so a plan above it is a
+/// typo (a width, a delay) that would otherwise abort on allocation or swap the machine.
+pub const MAX_PLAN_BYTES: u64 = 8 << 30;
+
+/// An estimate of the memory the run needs for a plan's buffers, counted per element as
+/// the simulator and its port metadata hold them (see [`PlanBytes::of`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PlanBytes {
+    /// Elements of the signal buffer.
+    pub signals: u64,
+    /// Elements of the input buffer.
+    pub inputs: u64,
+    /// Continuous states.
+    pub xc: u64,
+    /// Discrete states (a delay's buffer is in them).
+    pub xd: u64,
+}
+
+impl PlanBytes {
+    /// Bytes per signal element: the signal buffer, the executor's two per-signal index
+    /// tables (owner, port), and the port's label (a `String`, usually heap-allocated).
+    pub const PER_SIGNAL: u64 = 8 + 2 * 8 + 32;
+    /// Bytes per input element: the input buffer, its label and at worst one gather.
+    pub const PER_INPUT: u64 = 8 + 32 + 24;
+    /// Bytes per continuous state: the state, its derivative at the major step and the
+    /// solver workspace (7 stage vectors, a temporary and the next state).
+    pub const PER_XC: u64 = 8 * (2 + 7 + 2);
+    /// Bytes per discrete state: the state and its next value.
+    pub const PER_XD: u64 = 8 * 2;
+
+    /// The estimate for one block's ports and states.
+    pub fn of(spec: &ferrolink_blocks::BlockSpec) -> Self {
+        PlanBytes {
+            signals: spec.output_width() as u64,
+            inputs: spec.input_width() as u64,
+            xc: spec.n_continuous() as u64,
+            xd: spec.n_discrete() as u64,
+        }
+    }
+
+    /// The sum of two estimates.
+    pub fn plus(self, o: PlanBytes) -> Self {
+        PlanBytes {
+            signals: self.signals + o.signals,
+            inputs: self.inputs + o.inputs,
+            xc: self.xc + o.xc,
+            xd: self.xd + o.xd,
+        }
+    }
+
+    /// Total bytes (saturating: the counts come from a diagram).
+    pub fn bytes(&self) -> u64 {
+        (self.signals.saturating_mul(Self::PER_SIGNAL))
+            .saturating_add(self.inputs.saturating_mul(Self::PER_INPUT))
+            .saturating_add(self.xc.saturating_mul(Self::PER_XC))
+            .saturating_add(self.xd.saturating_mul(Self::PER_XD))
+    }
+}
+
+/// `bytes` for a message: `37.2 GiB`, `512.0 MiB`.
+pub fn show_bytes(bytes: u64) -> String {
+    const UNITS: [&str; 5] = ["B", "KiB", "MiB", "GiB", "TiB"];
+    let mut v = bytes as f64;
+    let mut u = 0;
+    while v >= 1024.0 && u < UNITS.len() - 1 {
+        v /= 1024.0;
+        u += 1;
+    }
+    if u == 0 {
+        format!("{bytes} B")
+    } else {
+        format!("{v:.1} {}", UNITS[u])
+    }
+}
+
+/// The error for a plan above [`MAX_PLAN_BYTES`], at the entry of its largest block (the
+/// one most worth shrinking), or `None` when it fits.
+fn too_big(sources: &Sources, w: &Wired) -> Option<Diagnostic> {
+    let sizes: Vec<PlanBytes> = w
+        .blocks
+        .iter()
+        .map(|b| PlanBytes::of(b.block.spec()))
+        .collect();
+    let total = sizes.iter().fold(PlanBytes::default(), |a, &b| a.plus(b));
+    if total.bytes() <= MAX_PLAN_BYTES {
+        return None;
+    }
+    let (big, size) = sizes
+        .iter()
+        .enumerate()
+        .rev() // max_by_key keeps the last of equals: the first in file order.
+        .max_by_key(|(_, s)| s.bytes())
+        .expect("a plan above the limit has blocks");
+    let b = &w.blocks[big];
+    let path = [PathSeg::Key("blocks".into()), PathSeg::Index(b.entry)];
+    Some(
+        Diagnostic::at(
+            sources,
+            b.file,
+            &path,
+            false,
+            format!(
+                "the plan needs {} for {:.3e} signals, {:.3e} inputs, {:.3e} continuous and \
+                 {:.3e} discrete states; the limit is {}",
+                show_bytes(total.bytes()),
+                total.signals as f64,
+                total.inputs as f64,
+                total.xc as f64,
+                total.xd as f64,
+                show_bytes(MAX_PLAN_BYTES)
+            ),
+        )
+        .note(format!(
+            "the largest block, `{}` (kind `{}`), needs {} of it ({} blocks in all)",
+            b.path,
+            b.kind.name,
+            show_bytes(size.bytes()),
+            w.blocks.len()
+        ))
+        .help("reduce the widths, the number of blocks or the delays' buffers (a longer `sim.dt`)"),
+    )
+}
+
 /// Runs the pass.
 pub fn plan(
     sources: Sources,
@@ -150,6 +277,10 @@ pub fn plan(
     rates: Vec<Rate>,
     schedule: Vec<usize>,
 ) -> Result<Plan, (Sources, Diagnostics)> {
+    // Before any buffer exists: the simulator allocates them from these counts.
+    if let Some(d) = too_big(&sources, &w) {
+        return Err((sources, Diagnostics(vec![d])));
+    }
     let stop_steps = (w.sim.stop / w.sim.dt).round() as u64;
     let (mut ns, mut ni, mut nxc, mut nxd) = (0, 0, 0, 0);
     // Start of every output port in the signal buffer: blocks' outputs are contiguous,
@@ -405,4 +536,57 @@ fn resolve_pose(
             .unwrap_or_else(|| crate::spec::default_log_every(w.sim.dt)),
         arm: spec.arm,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn estimate_counts_every_buffer_per_element() {
+        let one = PlanBytes {
+            signals: 1,
+            inputs: 1,
+            xc: 1,
+            xd: 1,
+        };
+        let per =
+            PlanBytes::PER_SIGNAL + PlanBytes::PER_INPUT + PlanBytes::PER_XC + PlanBytes::PER_XD;
+        assert_eq!(one.bytes(), per);
+        assert_eq!(one.plus(one).bytes(), 2 * per);
+        // A billion signals is far above the limit; the counts never overflow.
+        let big = PlanBytes {
+            signals: 1_000_000_000,
+            ..Default::default()
+        };
+        assert!(big.bytes() > MAX_PLAN_BYTES);
+        let huge = PlanBytes {
+            signals: u64::MAX,
+            xd: u64::MAX,
+            ..Default::default()
+        };
+        assert_eq!(huge.bytes(), u64::MAX);
+        let spec = ferrolink_blocks::BlockSpec::new()
+            .input("u", 3)
+            .output("y", 2)
+            .continuous_states(4)
+            .discrete_states(5);
+        assert_eq!(
+            PlanBytes::of(&spec),
+            PlanBytes {
+                signals: 2,
+                inputs: 3,
+                xc: 4,
+                xd: 5
+            }
+        );
+    }
+
+    #[test]
+    fn bytes_are_shown_in_binary_units() {
+        assert_eq!(show_bytes(512), "512 B");
+        assert_eq!(show_bytes(MAX_PLAN_BYTES), "8.0 GiB");
+        assert_eq!(show_bytes(37 * (1 << 30) + (1 << 29)), "37.5 GiB");
+        assert_eq!(show_bytes(3 << 20), "3.0 MiB");
+    }
 }

@@ -1,0 +1,122 @@
+# Many delays, each within its own buffer limit (10 million samples), add up to a plan
+# above the 8 GiB limit: refused before the simulator allocates anything, at the largest
+# block's entry (the first of equals).
+# expect: 10:5 the plan needs 8.3 GiB for 5.700e1 signals, 5.600e1 inputs, 0.000e0 continuous and 5.599e8 discrete states; the limit is 8.0 GiB
+# expect-note: the largest block, `d00` (kind `transport_delay`)
+version: 1
+sim: { dt: 0.001, stop: 1 }
+blocks:
+  - { id: c, kind: constant }
+  - { id: d00, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d01, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d02, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d03, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d04, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d05, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d06, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d07, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d08, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d09, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d10, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d11, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d12, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d13, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d14, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d15, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d16, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d17, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d18, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d19, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d20, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d21, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d22, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d23, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d24, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d25, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d26, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d27, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d28, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d29, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d30, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d31, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d32, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d33, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d34, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d35, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d36, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d37, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d38, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d39, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d40, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d41, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d42, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d43, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d44, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d45, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d46, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d47, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d48, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d49, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d50, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d51, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d52, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d53, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d54, kind: transport_delay, params: { delay: 9999 } }
+  - { id: d55, kind: transport_delay, params: { delay: 9999 } }
+connections:
+  - c.y -> d00.u
+  - c.y -> d01.u
+  - c.y -> d02.u
+  - c.y -> d03.u
+  - c.y -> d04.u
+  - c.y -> d05.u
+  - c.y -> d06.u
+  - c.y -> d07.u
+  - c.y -> d08.u
+  - c.y -> d09.u
+  - c.y -> d10.u
+  - c.y -> d11.u
+  - c.y -> d12.u
+  - c.y -> d13.u
+  - c.y -> d14.u
+  - c.y -> d15.u
+  - c.y -> d16.u
+  - c.y -> d17.u
+  - c.y -> d18.u
+  - c.y -> d19.u
+  - c.y -> d20.u
+  - c.y -> d21.u
+  - c.y -> d22.u
+  - c.y -> d23.u
+  - c.y -> d24.u
+  - c.y -> d25.u
+  - c.y -> d26.u
+  - c.y -> d27.u
+  - c.y -> d28.u
+  - c.y -> d29.u
+  - c.y -> d30.u
+  - c.y -> d31.u
+  - c.y -> d32.u
+  - c.y -> d33.u
+  - c.y -> d34.u
+  - c.y -> d35.u
+  - c.y -> d36.u
+  - c.y -> d37.u
+  - c.y -> d38.u
+  - c.y -> d39.u
+  - c.y -> d40.u
+  - c.y -> d41.u
+  - c.y -> d42.u
+  - c.y -> d43.u
+  - c.y -> d44.u
+  - c.y -> d45.u
+  - c.y -> d46.u
+  - c.y -> d47.u
+  - c.y -> d48.u
+  - c.y -> d49.u
+  - c.y -> d50.u
+  - c.y -> d51.u
+  - c.y -> d52.u
+  - c.y -> d53.u
+  - c.y -> d54.u
+  - c.y -> d55.u
