@@ -41,6 +41,17 @@ pub fn run(
         Ok(p) => p,
         Err(code) => return code,
     };
+    // A long run says so before it starts, on any stderr (the bar needs a terminal), so
+    // a run that takes hours is not mistaken for a hang.
+    if !quiet && plan.stop_steps > crate::progress::LONG_RUN_STEPS {
+        eprintln!(
+            "{}: {} steps to run (stop {} s / dt {} s); Ctrl-C stops it and keeps the log",
+            file.display(),
+            plan.stop_steps,
+            plan.sim.stop,
+            plan.sim.dt
+        );
+    }
     let mut progress = Progress::new(quiet);
     let mut report = |k, n| progress.update(k, n);
     let started = Instant::now();

@@ -5,6 +5,11 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+/// Runs of more base steps than this announce their step count before they start: ten
+/// million steps is seconds to minutes of a typical diagram, where a silent wait begins
+/// to look like a hang.
+pub const LONG_RUN_STEPS: u64 = 10_000_000;
+
 /// Shows nothing for the first second, then a bar (only when stderr is a terminal).
 pub struct Progress {
     start: Instant,

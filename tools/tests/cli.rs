@@ -417,3 +417,26 @@ fn a_closed_stdout_ends_the_run_quietly() {
         out.status
     );
 }
+
+#[test]
+fn resource_limits_exit_2_with_a_located_message() {
+    for (case, want) in [
+        ("invalid-width-too-large.yaml", "above the limit of 1048576"),
+        (
+            "invalid-sim-too-many-steps.yaml",
+            "above the limit of 1099511627776",
+        ),
+    ] {
+        let path = format!("tests/cases/{case}");
+        for args in [vec!["check", &path], vec!["run", &path, "-q"]] {
+            let cmd = args[0];
+            let out = ferrolink(&args);
+            assert_eq!(out.status.code(), Some(2), "{cmd} {case}: {}", text(&out));
+            assert!(text(&out).contains(want), "{cmd} {case}: {}", text(&out));
+        }
+    }
+    // Only a run above progress::LONG_RUN_STEPS announces its step count.
+    let short = ferrolink(&["run", "diagrams/demo_servo.yaml", "--stop", "0.1"]);
+    assert_eq!(short.status.code(), Some(0), "{}", text(&short));
+    assert!(!text(&short).contains("steps to run"), "{}", text(&short));
+}
