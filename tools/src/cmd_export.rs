@@ -7,22 +7,59 @@ use ferrolink_graph::mcap_log::read::LogReader;
 
 /// Writes `DIR/<topic>.csv` for every channel: a `t` column in seconds, then one
 /// column per element, named `field` or `field.label`.
+///
+/// A damaged log is exported as far as it can be read, and then exits
+/// [`crate::DIAGRAM_ERROR`] (2: the input is bad, as for a bad diagram) with what is wrong
+/// and where; any other failure (writing the CSVs) exits [`crate::SIM_FAILED`].
 pub fn export(path: &Path, dir: &Path) -> u8 {
     match write_csvs(path, dir) {
         Ok(n) => {
             println!("wrote {n} CSV files to {}", dir.display());
             crate::OK
         }
-        Err(e) => {
+        Err(Failure::Damaged(n, e)) => {
+            println!(
+                "wrote {n} CSV files to {} with what was recovered",
+                dir.display()
+            );
+            eprintln!("error: {e}");
+            crate::DIAGRAM_ERROR
+        }
+        Err(Failure::Other(e)) => {
             eprintln!("error: {e}");
             crate::SIM_FAILED
         }
     }
 }
 
-fn write_csvs(path: &Path, dir: &Path) -> Result<usize, String> {
-    let log = LogReader::open(path)?;
+/// Why [`write_csvs`] stopped.
+#[derive(Debug)]
+pub enum Failure {
+    /// The log is damaged: this many files were written with what could be read.
+    Damaged(usize, String),
+    /// Anything else (the log cannot be read at all, a CSV cannot be written).
+    Other(String),
+}
+
+impl From<String> for Failure {
+    fn from(e: String) -> Self {
+        Failure::Other(e)
+    }
+}
+
+/// Writes the CSVs of the log at `path` into `dir` and returns how many; a damaged log
+/// is written up to its damage.
+pub fn write_csvs(path: &Path, dir: &Path) -> Result<usize, Failure> {
+    let log = LogReader::open_recovering(path).map_err(|e| Failure::Damaged(0, e))?;
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let mut damage = log.recovery().filter(|r| r.damage.is_some()).map(|r| {
+        format!(
+            "{} {}; read it from the start: {}",
+            path.display(),
+            r.why,
+            r.describe()
+        )
+    });
     let mut n = 0;
     for c in log.channels() {
         if c.fields.is_empty() {
@@ -55,12 +92,19 @@ fn write_csvs(path: &Path, dir: &Path) -> Result<usize, String> {
         );
         let io = |e: std::io::Error| format!("writing {}: {e}", file.display());
         writeln!(w, "{}", header.join(",")).map_err(io)?;
-        for (t, values) in log.values(c.id)? {
+        let (mut read, d) = log.values_recovering(&[c.id]);
+        if let (Some(d), None) = (&d, &damage) {
+            damage = Some(log.describe_damage(&read, d));
+        }
+        for (t, values) in read.remove(&c.id).unwrap_or_default() {
             let row: Vec<String> = values.iter().map(|v| format!("{v:?}")).collect();
             writeln!(w, "{},{}", crate::cmd_inspect::seconds(t), row.join(",")).map_err(io)?;
         }
         w.flush().map_err(io)?;
         n += 1;
     }
-    Ok(n)
+    match damage {
+        Some(e) => Err(Failure::Damaged(n, e)),
+        None => Ok(n),
+    }
 }

@@ -4,9 +4,11 @@ use std::path::Path;
 
 use ferrolink_graph::mcap_log::read::LogReader;
 
-/// Prints channels, counts, time range, run metadata and attachments.
+/// Prints channels, counts, time range, run metadata and attachments. A damaged log
+/// (unusable summary, or a record that cannot be read) is shown as far as it can be read,
+/// with what is wrong and where on stderr, and exits [`crate::DIAGRAM_ERROR`].
 pub fn inspect(path: &Path) -> u8 {
-    let log = match LogReader::open(path) {
+    let log = match LogReader::open_recovering(path) {
         Ok(l) => l,
         Err(e) => {
             eprintln!("error: {e}");
@@ -62,6 +64,18 @@ pub fn inspect(path: &Path) -> u8 {
             c.messages,
             fields.join(", ")
         );
+    }
+    // The summary alone says nothing of the chunks: read every message once, so that a
+    // corrupt chunk is reported here rather than first by `export`.
+    let (_, damage) = log.values_recovering(&[]);
+    if let Some(r) = log.recovery() {
+        eprintln!("error: {} {}", path.display(), r.why);
+        eprintln!("  read it from the start instead: {}", r.describe());
+        return crate::DIAGRAM_ERROR;
+    }
+    if let Some(d) = damage {
+        eprintln!("error: {}", log.describe_damage(&Default::default(), &d));
+        return crate::DIAGRAM_ERROR;
     }
     crate::OK
 }

@@ -11,8 +11,13 @@ use ferrolink_graph::passes::parse::Role;
 use ferrolink_graph::{RunOptions, Status};
 
 /// Reruns `path`; writes the new log to `out` (default: a temporary file). Exit 0 when
-/// identical, 1 when it differs or the run fails.
+/// identical, 1 when it differs or the run fails, 2 when the log is damaged.
 pub fn rerun(path: &Path, out: Option<&Path>) -> u8 {
+    // A damaged log is a bad input, like a bad diagram: say so before rebuilding anything.
+    if let Err(e) = LogReader::open(path).and_then(|l| l.values_of(&[]).map(|_| ())) {
+        eprintln!("error: {e}");
+        return crate::DIAGRAM_ERROR;
+    }
     match rerun_inner(path, out) {
         Ok(true) => crate::OK,
         Ok(false) => crate::SIM_FAILED,

@@ -19,7 +19,7 @@
 mod cmd_blocks;
 mod cmd_check;
 mod cmd_codegen;
-mod cmd_export;
+pub mod cmd_export;
 mod cmd_graph;
 mod cmd_inspect;
 mod cmd_report;

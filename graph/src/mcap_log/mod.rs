@@ -19,8 +19,10 @@ pub mod handoff;
 pub mod layout;
 pub mod pose;
 pub mod read;
+pub mod recover;
 pub mod report_record;
 pub mod run_record;
+pub mod scan;
 pub mod writer;
 
 use std::collections::BTreeMap;

@@ -1,7 +1,17 @@
 //! Reading a ferrolink MCAP back: channels, counts, time range, metadata, attachments,
 //! and the decoded values of a channel (for `inspect`, `export`, `rerun` and tests).
+//!
+//! Nothing read from the file is trusted: every offset and length is checked against
+//! the bytes there are ([`super::scan`]), a message's size against its schema, and a
+//! log whose summary is missing or corrupt is read from the start instead
+//! ([`super::recover`]), up to the first damage.
 
 use std::collections::BTreeMap;
+
+use mcap::records::{op, Record};
+
+use super::recover::{group_digits, recover, Recovered};
+use super::scan::{parse, record_at, walk, Damage, Flow};
 
 /// A field of a channel's schema: name and width.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -49,7 +59,16 @@ pub struct Attached {
 /// A log file read into memory.
 pub struct LogReader {
     bytes: Vec<u8>,
-    summary: mcap::read::Summary,
+    name: String,
+    index: Index,
+}
+
+/// Where channels, metadata and attachments come from.
+enum Index {
+    /// The summary section, as written.
+    Summary(mcap::read::Summary),
+    /// A linear read of the file (the summary is missing or corrupt).
+    Recovered(Recovered),
 }
 
 /// Parses a ferrolink ros2msg schema (`float64 name` / `float64[N] name` lines).
@@ -78,19 +97,70 @@ pub fn parse_schema(text: &str) -> Option<Vec<SchemaField>> {
 }
 
 impl LogReader {
-    /// Reads and indexes `path`.
+    /// Reads and indexes `path`; an error if the log is damaged.
     pub fn open(path: &std::path::Path) -> Result<Self, String> {
-        let bytes =
-            std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let bytes = read(path)?;
         Self::from_bytes(bytes, &path.display().to_string())
     }
 
-    /// Indexes a log already read into memory; `name` is the file as errors show it.
+    /// Reads and indexes `path`, keeping what can be read of a damaged log (see
+    /// [`LogReader::recovery`]).
+    pub fn open_recovering(path: &std::path::Path) -> Result<Self, String> {
+        let bytes = read(path)?;
+        Self::from_bytes_recovering(bytes, &path.display().to_string())
+    }
+
+    /// Indexes a log already read into memory; `name` is the file as errors show it. An
+    /// error if the summary is unusable and the file is damaged before its data end.
     pub fn from_bytes(bytes: Vec<u8>, name: &str) -> Result<Self, String> {
-        let summary = mcap::read::Summary::read(&bytes)
-            .map_err(|e| format!("{name} is not a valid MCAP file: {e}"))?
-            .ok_or_else(|| format!("{name} has no summary section (was the run interrupted before the log was finished?)"))?;
-        Ok(LogReader { bytes, summary })
+        let log = Self::from_bytes_recovering(bytes, name)?;
+        if let Index::Recovered(r) = &log.index {
+            if r.damage.is_some() {
+                return Err(format!(
+                    "{name} is damaged: {}; read from the start, it {} \
+                     (`ferrolink inspect` shows what can be recovered)",
+                    r.why,
+                    r.describe()
+                ));
+            }
+        }
+        Ok(log)
+    }
+
+    /// Like [`LogReader::from_bytes`], but a damaged log is indexed up to its damage.
+    /// An error only when the file is not an MCAP file at all.
+    pub fn from_bytes_recovering(bytes: Vec<u8>, name: &str) -> Result<Self, String> {
+        if !bytes.starts_with(mcap::MAGIC) {
+            return Err(format!(
+                "{name} is not a valid MCAP file: it does not start with the MCAP magic bytes"
+            ));
+        }
+        let index = match mcap::read::Summary::read(&bytes) {
+            Ok(Some(s)) => Index::Summary(s),
+            Ok(None) => Index::Recovered(recover(
+                &bytes,
+                "it has no summary section (was the run interrupted before the log was finished?)"
+                    .into(),
+            )),
+            Err(e) => Index::Recovered(recover(
+                &bytes,
+                format!("its summary section cannot be read ({e}; truncated or corrupt?)"),
+            )),
+        };
+        Ok(LogReader {
+            bytes,
+            name: name.to_string(),
+            index,
+        })
+    }
+
+    /// How the log was read when its summary was unusable: why, what was recovered and
+    /// where the damage is. `None` for a log read through its summary.
+    pub fn recovery(&self) -> Option<&Recovered> {
+        match &self.index {
+            Index::Summary(_) => None,
+            Index::Recovered(r) => Some(r),
+        }
     }
 
     /// The raw bytes.
@@ -100,14 +170,16 @@ impl LogReader {
 
     /// Every channel, by id.
     pub fn channels(&self) -> Vec<ChannelInfo> {
-        let counts = self
-            .summary
+        let summary = match &self.index {
+            Index::Summary(s) => s,
+            Index::Recovered(r) => return r.channels.clone(),
+        };
+        let counts = summary
             .stats
             .as_ref()
             .map(|s| s.channel_message_counts.clone())
             .unwrap_or_default();
-        let mut out: Vec<ChannelInfo> = self
-            .summary
+        let mut out: Vec<ChannelInfo> = summary
             .channels
             .values()
             .map(|c| {
@@ -134,18 +206,47 @@ impl LogReader {
 
     /// First and last message time in nanoseconds, and the message count.
     pub fn time_range(&self) -> Option<(u64, u64, u64)> {
-        self.summary
-            .stats
-            .as_ref()
-            .map(|s| (s.message_start_time, s.message_end_time, s.message_count))
+        match &self.index {
+            Index::Summary(s) => s
+                .stats
+                .as_ref()
+                .map(|s| (s.message_start_time, s.message_end_time, s.message_count)),
+            Index::Recovered(r) => r.time_range,
+        }
+    }
+
+    /// The record an index entry points at, checked to be one whole record of `want`.
+    fn indexed(&self, offset: u64, length: u64, want: u8) -> Result<Record<'_>, String> {
+        let at = usize::try_from(offset).unwrap_or(usize::MAX);
+        let (opcode, body, end) = record_at(&self.bytes, at)?;
+        if opcode != want || (end - at) as u64 != length {
+            return Err(format!(
+                "the summary's index points at a {} record of {} bytes, not a {} record of \
+                 {length} bytes",
+                super::scan::kind(opcode),
+                end - at,
+                super::scan::kind(want)
+            ));
+        }
+        parse(opcode, body)
     }
 
     /// Every metadata record, in file order.
     pub fn metadata(&self) -> Result<Vec<MetadataRecord>, String> {
+        let summary = match &self.index {
+            Index::Summary(s) => s,
+            Index::Recovered(r) => return Ok(r.metadata.clone()),
+        };
         let mut out = Vec::new();
-        for idx in &self.summary.metadata_indexes {
-            let m = mcap::read::metadata(&self.bytes, idx).map_err(|e| e.to_string())?;
-            out.push((m.name, m.metadata));
+        for idx in &summary.metadata_indexes {
+            let at = |e: String| format!("metadata `{}` at byte {}: {e}", idx.name, idx.offset);
+            match self
+                .indexed(idx.offset, idx.length, op::METADATA)
+                .map_err(at)?
+            {
+                Record::Metadata(m) => out.push((m.name, m.metadata)),
+                _ => return Err(at("not a metadata record".into())),
+            }
         }
         Ok(out)
     }
@@ -161,14 +262,24 @@ impl LogReader {
 
     /// Every attachment, in file order.
     pub fn attachments(&self) -> Result<Vec<Attached>, String> {
+        let summary = match &self.index {
+            Index::Summary(s) => s,
+            Index::Recovered(r) => return Ok(r.attachments.clone()),
+        };
         let mut out = Vec::new();
-        for idx in &self.summary.attachment_indexes {
-            let a = mcap::read::attachment(&self.bytes, idx).map_err(|e| e.to_string())?;
-            out.push(Attached {
-                name: a.name,
-                media_type: a.media_type,
-                data: a.data.into_owned(),
-            });
+        for idx in &summary.attachment_indexes {
+            let at = |e: String| format!("attachment `{}` at byte {}: {e}", idx.name, idx.offset);
+            match self
+                .indexed(idx.offset, idx.length, op::ATTACHMENT)
+                .map_err(at)?
+            {
+                Record::Attachment { header, data, .. } => out.push(Attached {
+                    name: header.name,
+                    media_type: header.media_type,
+                    data: data.into_owned(),
+                }),
+                _ => return Err(at("not an attachment record".into())),
+            }
         }
         Ok(out)
     }
@@ -180,24 +291,91 @@ impl LogReader {
     }
 
     /// The messages of every channel in `ids`, decoded as for [`LogReader::values`], in
-    /// one pass over the file (each pass decompresses every chunk).
+    /// one pass over the file (each pass decompresses every chunk). An error at the
+    /// first damage.
     pub fn values_of(&self, ids: &[u16]) -> Result<BTreeMap<u16, Messages>, String> {
-        let mut out: BTreeMap<u16, Messages> = ids.iter().map(|&id| (id, Vec::new())).collect();
-        for m in mcap::MessageStream::new(&self.bytes).map_err(|e| e.to_string())? {
-            let m = m.map_err(|e| e.to_string())?;
-            let Some(list) = out.get_mut(&m.channel.id) else {
-                continue;
-            };
-            let data = m
-                .data
-                .get(4..)
-                .ok_or("message shorter than its CDR header")?;
-            let v = data
-                .chunks_exact(8)
-                .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
-                .collect();
-            list.push((m.log_time, v));
+        let (out, damage) = self.values_recovering(ids);
+        match damage {
+            None => Ok(out),
+            Some(d) => Err(self.describe_damage(&out, &d)),
         }
-        Ok(out)
     }
+
+    /// What reading messages recovered before `d`, for an error message.
+    pub fn describe_damage(&self, read: &BTreeMap<u16, Messages>, d: &Damage) -> String {
+        let n: usize = read.values().map(Vec::len).sum();
+        let total = match &self.index {
+            Index::Summary(_) => {
+                let channels = self.channels();
+                let all: u64 = channels
+                    .iter()
+                    .filter(|c| read.contains_key(&c.id))
+                    .map(|c| c.messages)
+                    .sum();
+                group_digits(all)
+            }
+            Index::Recovered(_) => "an unknown number of".into(),
+        };
+        format!(
+            "{}: recovered {} of {total} messages before the damage {d}",
+            self.name,
+            group_digits(n as u64)
+        )
+    }
+
+    /// Like [`LogReader::values_of`], but keeps the messages read before the first
+    /// damage and returns the damage beside them.
+    pub fn values_recovering(&self, ids: &[u16]) -> (BTreeMap<u16, Messages>, Option<Damage>) {
+        let mut out: BTreeMap<u16, Messages> = ids.iter().map(|&id| (id, Vec::new())).collect();
+        // Per channel: topic, and the CDR size its schema gives (None: not a ferrolink
+        // schema, decoded leniently as before).
+        let shapes: BTreeMap<u16, (String, Option<usize>)> = self
+            .channels()
+            .into_iter()
+            .filter(|c| out.contains_key(&c.id))
+            .map(|c| {
+                let n: usize = c.fields.iter().map(|f| f.width).sum();
+                let size = (!c.fields.is_empty()).then(|| n.saturating_mul(8).saturating_add(4));
+                (c.id, (c.topic, size))
+            })
+            .collect();
+        let damage = walk(&self.bytes, |_, record| {
+            let Record::Message { header, data } = record else {
+                return Ok(Flow::Continue);
+            };
+            let Some(list) = out.get_mut(&header.channel_id) else {
+                return Ok(Flow::Continue);
+            };
+            let (topic, size) = shapes
+                .get(&header.channel_id)
+                .map_or(("?", None), |(t, s)| (t.as_str(), *s));
+            let wrong = match size {
+                Some(s) => data.len() != s,
+                None => data.len() < 4,
+            };
+            if wrong {
+                return Err(format!(
+                    "message {} of channel {topic} (log time {} ns) has {} bytes, but its \
+                     schema needs {}",
+                    list.len(),
+                    header.log_time,
+                    data.len(),
+                    size.map_or("a 4-byte CDR header".to_string(), |s| format!(
+                        "{s} (a 4-byte CDR header and its float64s)"
+                    ))
+                ));
+            }
+            let v = data[4..]
+                .chunks_exact(8)
+                .map(|c| f64::from_le_bytes(c.try_into().expect("chunks_exact(8)")))
+                .collect();
+            list.push((header.log_time, v));
+            Ok(Flow::Continue)
+        });
+        (out, damage)
+    }
+}
+
+fn read(path: &std::path::Path) -> Result<Vec<u8>, String> {
+    std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
 }
