@@ -44,29 +44,7 @@ impl FromParams for Demux {
     type Params = DemuxParams;
 
     fn from_params(p: DemuxParams, cx: &BuildContext) -> Result<Self, ParamError> {
-        if p.widths.is_empty() {
-            return Err(ParamError::new(
-                "widths",
-                "must list at least one output width, e.g. [1, 1]",
-            ));
-        }
-        for (i, &w) in p.widths.iter().enumerate() {
-            if let Err(e) = check::width("widths", w) {
-                return Err(ParamError::at_index("widths", i, e.message));
-            }
-        }
-        // Each entry is bounded, but the concatenated port is their sum: bound that too,
-        // with a sum that cannot overflow (each entry is at most MAX_WIDTH).
-        let total: usize = p.widths.iter().sum();
-        if total > check::MAX_WIDTH {
-            return Err(ParamError::new(
-                "widths",
-                format!(
-                    "add up to the width of the input `u`, which {}",
-                    check::too_wide(total)
-                ),
-            ));
-        }
+        check::concatenated_widths("widths", &p.widths, "output", "u")?;
         let mut spec = BlockSpec::new().input("u", p.widths.iter().sum());
         for (i, &w) in p.widths.iter().enumerate() {
             spec = spec.output(&format!("y{}", i + 1), w);
