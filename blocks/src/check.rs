@@ -213,6 +213,38 @@ pub fn hurwitz(field: &str, m: &DMatrix<f64>) -> Result<(), ParamError> {
     }
 }
 
+/// A list of port widths concatenated into one port (`mux`'s inputs into `y`, `demux`'s
+/// `u` into its outputs): at least one entry, each a valid width, and their sum too.
+/// `each` names what an entry is (`input`, `output`), `port` the concatenated port.
+/// Returns the sum.
+pub fn concatenated_widths(
+    field: &str,
+    widths: &[usize],
+    each: &str,
+    port: &str,
+) -> Result<usize, ParamError> {
+    if widths.is_empty() {
+        return Err(ParamError::new(
+            field,
+            format!("must list at least one {each} width, e.g. [1, 1]"),
+        ));
+    }
+    for (i, &w) in widths.iter().enumerate() {
+        if let Err(e) = width(field, w) {
+            return Err(ParamError::at_index(field, i, e.message));
+        }
+    }
+    // Each entry is bounded, so the sum cannot overflow.
+    let total: usize = widths.iter().sum();
+    if total > MAX_WIDTH {
+        return Err(ParamError::new(
+            field,
+            format!("add up to the width of `{port}`, which {}", too_wide(total)),
+        ));
+    }
+    Ok(total)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -256,36 +288,4 @@ mod tests {
         assert!(at_most_max_width("widths", 0).is_ok());
         assert!(at_most_max_width("widths", MAX_WIDTH + 1).is_err());
     }
-}
-
-/// A list of port widths concatenated into one port (`mux`'s inputs into `y`, `demux`'s
-/// `u` into its outputs): at least one entry, each a valid width, and their sum too.
-/// `each` names what an entry is (`input`, `output`), `port` the concatenated port.
-/// Returns the sum.
-pub fn concatenated_widths(
-    field: &str,
-    widths: &[usize],
-    each: &str,
-    port: &str,
-) -> Result<usize, ParamError> {
-    if widths.is_empty() {
-        return Err(ParamError::new(
-            field,
-            format!("must list at least one {each} width, e.g. [1, 1]"),
-        ));
-    }
-    for (i, &w) in widths.iter().enumerate() {
-        if let Err(e) = width(field, w) {
-            return Err(ParamError::at_index(field, i, e.message));
-        }
-    }
-    // Each entry is bounded, so the sum cannot overflow.
-    let total: usize = widths.iter().sum();
-    if total > MAX_WIDTH {
-        return Err(ParamError::new(
-            field,
-            format!("add up to the width of `{port}`, which {}", too_wide(total)),
-        ));
-    }
-    Ok(total)
 }
