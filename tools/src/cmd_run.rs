@@ -8,7 +8,7 @@ use std::sync::Arc;
 
 use ferrolink_graph::mcap_log::{McapRecorder, RunInfo};
 use ferrolink_graph::recorder::{NullRecorder, Recorder, Tee};
-use ferrolink_graph::{RunOptions, Status};
+use ferrolink_graph::{RunOptions, SimError, Status};
 
 use crate::progress::Progress;
 use crate::report::metrics::Metrics;
@@ -30,8 +30,8 @@ pub fn run(
     if let Some(s) = stop {
         set.push(format!("sim.stop={s}"));
     }
-    // Ctrl-C stops the run at the next check (every 1024 steps); the log is finished
-    // and says why it stopped.
+    // Ctrl-C, SIGTERM and SIGHUP (ctrlc's `termination` feature) stop the run at the
+    // next check (every 1024 steps); the log is finished and says why it stopped.
     let cancel = Arc::new(AtomicBool::new(false));
     {
         let cancel = cancel.clone();
@@ -52,11 +52,10 @@ pub fn run(
             plan.sim.dt
         );
     }
-    let mut progress = Progress::new(quiet);
-    let mut report = |k, n| progress.update(k, n);
-    let started = Instant::now();
-    let mut mcap = out.map(|p| {
-        McapRecorder::new(
+    // The log file is created before the run: a missing or read-only folder costs no
+    // simulation time (a full disk is found when the recorder begins, before step 0).
+    let mut mcap = match out.map(|p| {
+        McapRecorder::create(
             p,
             RunInfo {
                 command_line: crate::command_line(),
@@ -64,7 +63,17 @@ pub fn run(
                 tool: crate::tool_name(),
             },
         )
-    });
+    }) {
+        None => None,
+        Some(Ok(m)) => Some(m),
+        Some(Err(e)) => {
+            eprintln!("{}: error: {e}", file.display());
+            return crate::SIM_FAILED;
+        }
+    };
+    let mut progress = Progress::new(quiet);
+    let mut report = |k, n| progress.update(k, n);
+    let started = Instant::now();
     // With a `report:` section, the report's signals are kept in memory for the summary.
     let mut summary = plan.report.as_ref().map(ReportRecorder::new);
     let mut null = NullRecorder;
@@ -131,6 +140,19 @@ pub fn run(
             }
             crate::OK
         }
+        // The log could not be written (a full disk, the writer thread gone): the run
+        // stopped there, so that no log is silently cut short.
+        Status::Failed(SimError::Record(e)) => {
+            eprintln!(
+                "{}: error: {e}; the run stopped at t = {} s",
+                file.display(),
+                outcome.t
+            );
+            if let Some(p) = out {
+                eprintln!("{}: the log is incomplete", p.display());
+            }
+            crate::SIM_FAILED
+        }
         Status::Failed(e) => {
             eprintln!("{}: error: simulation failed: {e}", file.display());
             if let Some(p) = out {
@@ -140,6 +162,9 @@ pub fn run(
         }
         Status::Cancelled => {
             eprintln!("{}: run cancelled at t = {} s", file.display(), outcome.t);
+            if let Some(p) = out {
+                eprintln!("the log up to the interruption is in {}", p.display());
+            }
             crate::SIM_FAILED
         }
     }

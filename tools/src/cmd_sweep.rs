@@ -193,6 +193,7 @@ fn execute(file: &Path, args: &Args, p: Prepared) -> u8 {
         .max(1);
     let opts = run::Options {
         file,
+        registry: crate::registry(),
         jobs,
         mcap_dir: args.mcap.then(|| args.out.clone()),
         cancel: &cancel,

@@ -13,8 +13,9 @@
 //!
 //! `examples/custom-block/` in the repository is such a crate.
 //!
-//! Exit codes: 0 ok, 1 simulation (or test) failed, 2 diagram error or bad usage (a
-//! kind of the user's that reuses a taken name is a usage error at start-up).
+//! Exit codes: 0 ok, 1 simulation (or test) failed, was interrupted, or its log could
+//! not be written, 2 diagram error or bad usage (a kind of the user's that reuses a
+//! taken name is a usage error at start-up).
 
 mod cmd_blocks;
 mod cmd_check;
@@ -58,6 +59,12 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Compile and simulate a diagram.
+    ///
+    /// Exit codes: 0 completed; 1 the simulation failed, was interrupted (Ctrl-C,
+    /// SIGTERM or SIGHUP: the log is finished and its `run_end` record says
+    /// `cancelled`), or its log could not be written (`--out` in a missing or read-only
+    /// folder, checked before the run starts; a full disk, which stops the run at that
+    /// step); 2 the diagram or the command line has an error.
     Run {
         /// The diagram file.
         file: PathBuf,
@@ -290,7 +297,8 @@ pub fn main_with_registry(registry: Registry) -> ExitCode {
 
 /// Exit code: success.
 pub const OK: u8 = 0;
-/// Exit code: the simulation (or a test) failed.
+/// Exit code: the simulation (or a test) failed, was interrupted, or its log could not
+/// be written.
 pub const SIM_FAILED: u8 = 1;
 /// Exit code: the diagram (or the command line) has an error.
 pub const DIAGRAM_ERROR: u8 = 2;

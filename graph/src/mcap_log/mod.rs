@@ -49,6 +49,8 @@ const BATCH_VALUES: usize = 65_536;
 pub struct McapRecorder {
     path: PathBuf,
     info: RunInfo,
+    /// The file, when [`McapRecorder::create`] opened it before the run.
+    file: Option<File>,
     running: Option<Running>,
     stats: Option<WriteStats>,
 }
@@ -69,9 +71,22 @@ impl McapRecorder {
         McapRecorder {
             path: path.to_path_buf(),
             info,
+            file: None,
             running: None,
             stats: None,
         }
+    }
+
+    /// A recorder with `path` created now: a folder that is missing or not writable is
+    /// then an error before the simulation has cost anything (create it once the
+    /// diagram has compiled, so that a diagram error leaves an existing log alone).
+    /// The error names the path and the OS's reason.
+    pub fn create(path: &Path, info: RunInfo) -> Result<Self, String> {
+        let file = File::create(path).map_err(|e| create_error(path, &e))?;
+        Ok(McapRecorder {
+            file: Some(file),
+            ..Self::new(path, info)
+        })
     }
 
     /// Messages and bytes written, once the run has ended.
@@ -117,8 +132,23 @@ impl WriterLayout {
     }
 }
 
-fn open_writer(path: &Path, plan: &Plan, info: &RunInfo) -> Result<Opened, RecordError> {
-    let file = File::create(path).map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+fn create_error(path: &Path, e: &std::io::Error) -> String {
+    format!("cannot create the log {}: {e}", path.display())
+}
+
+/// Writes everything but the messages; any error names `path` and the OS's reason.
+fn open_writer(file: File, path: &Path, plan: &Plan, info: &RunInfo) -> Result<Opened, String> {
+    let failed = |e: mcap::McapError| {
+        format!(
+            "cannot write the log {}: {}",
+            path.display(),
+            writer::reason(&e)
+        )
+    };
+    open_writer_inner(file, plan, info).map_err(failed)
+}
+
+fn open_writer_inner(file: File, plan: &Plan, info: &RunInfo) -> Result<Opened, mcap::McapError> {
     let options = mcap::WriteOptions::new()
         .compression(Some(mcap::Compression::Zstd))
         // Single-threaded zstd: measured faster here, and deterministic.
@@ -207,12 +237,19 @@ fn open_writer(path: &Path, plan: &Plan, info: &RunInfo) -> Result<Opened, Recor
             metadata,
         })?;
     }
+    // To the disk now (no chunk is open after the attachments, so this only empties the
+    // buffer): a full disk stops the run before its first step, not at its end.
+    w.flush()?;
     Ok((w, layout))
 }
 
 impl Recorder for McapRecorder {
     fn begin(&mut self, plan: &Plan) -> Result<(), RecordError> {
-        let (writer, layout) = open_writer(&self.path, plan, &self.info)?;
+        let file = match self.file.take() {
+            Some(f) => f,
+            None => File::create(&self.path).map_err(|e| create_error(&self.path, &e))?,
+        };
+        let (writer, layout) = open_writer(file, &self.path, plan, &self.info)?;
         let per_step = layout.values_at(0).max(1);
         let steps_per_batch = (BATCH_VALUES / per_step).max(1);
         let (tx, rx) = bounded::<ToWriter>(POOL);
@@ -228,10 +265,10 @@ impl Recorder for McapRecorder {
         let error = Arc::new(Mutex::new(None));
         let dt_ns = (plan.sim.dt * 1e9).round() as u64;
         let handle = {
-            let (layout, error) = (layout.clone(), error.clone());
+            let (layout, error, path) = (layout.clone(), error.clone(), self.path.clone());
             std::thread::Builder::new()
                 .name("mcap-writer".into())
-                .spawn(move || run_writer(writer, layout, dt_ns, rx, free_tx, error))?
+                .spawn(move || run_writer(writer, &path, layout, dt_ns, rx, free_tx, error))?
         };
         self.running = Some(Running {
             layout,
@@ -285,7 +322,11 @@ impl Recorder for McapRecorder {
         let (status, reason) = match &outcome.status {
             Status::Completed => ("completed", String::new()),
             Status::Failed(e) => ("failed", e.to_string()),
-            Status::Cancelled => ("cancelled", "cancelled by the user".to_string()),
+            // The cancel flag: the CLI sets it on Ctrl-C, SIGTERM and SIGHUP.
+            Status::Cancelled => (
+                "cancelled",
+                "interrupted (Ctrl-C, SIGTERM or SIGHUP)".to_string(),
+            ),
         };
         let mut meta = BTreeMap::new();
         meta.insert("status".to_string(), status.to_string());

@@ -3,6 +3,7 @@
 
 use std::fs::File;
 use std::io::BufWriter;
+use std::path::Path;
 use std::sync::{Arc, Mutex};
 
 use mcap::records::MessageHeader;
@@ -37,10 +38,31 @@ pub struct WriteStats {
     pub bytes: u64,
 }
 
+/// The reason of an MCAP error: for an I/O error, the OS's own words ("No space left on
+/// device (os error 28)"), which `mcap::McapError`'s `Display` leaves out.
+pub fn reason(e: &mcap::McapError) -> String {
+    match e {
+        mcap::McapError::Io(io) => io.to_string(),
+        other => other.to_string(),
+    }
+}
+
+/// The error of a write that failed while logging the step at `t_ns`.
+fn failed_at(t_ns: u64, path: &Path, e: &mcap::McapError) -> String {
+    format!(
+        "the log writer failed at t = {} s: {}: {}",
+        t_ns as f64 * 1e-9,
+        path.display(),
+        reason(e)
+    )
+}
+
 /// The thread's body. Any error is stored in `error` (so the simulation stops at its next
 /// record) and batches keep being drained, so the simulation thread never blocks.
+/// Errors name `path` and the simulated time of the step being written.
 pub fn run_writer(
     mut writer: mcap::Writer<BufWriter<File>>,
+    path: &Path,
     layout: Arc<WriterLayout>,
     dt_ns: u64,
     rx: Receiver<ToWriter>,
@@ -58,6 +80,8 @@ pub fn run_writer(
     let mut sequence: Vec<u32> = vec![0; layout.channels.len() + 1];
     let mut stats = WriteStats::default();
     let mut failed: Option<String> = None;
+    // The time of the last step handed over, for an error at the end of the run.
+    let mut last_ns = 0u64;
     let fail = |e: String, failed: &mut Option<String>| {
         if failed.is_none() {
             *error.lock().unwrap_or_else(|p| p.into_inner()) = Some(e.clone());
@@ -71,6 +95,7 @@ pub fn run_writer(
                     let mut at = 0;
                     'steps: for &k in &batch.steps {
                         let t = k * dt_ns;
+                        last_ns = t;
                         for (i, (ch, id)) in layout.channels.iter().enumerate() {
                             if k % ch.every != 0 {
                                 continue;
@@ -92,7 +117,7 @@ pub fn run_writer(
                             };
                             sequence[i] = sequence[i].wrapping_add(1);
                             if let Err(e) = writer.write_to_known_channel(&header, &bytes) {
-                                fail(format!("writing the log: {e}"), &mut failed);
+                                fail(failed_at(t, path, &e), &mut failed);
                                 break 'steps;
                             }
                             stats.messages += 1;
@@ -120,7 +145,7 @@ pub fn run_writer(
                             };
                             *seq = seq.wrapping_add(1);
                             if let Err(e) = writer.write_to_known_channel(&header, &bytes) {
-                                fail(format!("writing the log: {e}"), &mut failed);
+                                fail(failed_at(t, path, &e), &mut failed);
                                 break 'steps;
                             }
                             stats.messages += 1;
@@ -141,7 +166,7 @@ pub fn run_writer(
                 };
                 if failed.is_none() {
                     if let Err(e) = writer.write_metadata(&record) {
-                        fail(format!("writing the log: {e}"), &mut failed);
+                        fail(failed_at(last_ns, path, &e), &mut failed);
                     }
                 }
                 break;
@@ -149,11 +174,10 @@ pub fn run_writer(
         }
     }
     // Always finish, so the file is valid up to the last message written.
-    let finished = writer
-        .finish()
-        .map_err(|e| format!("finishing the log: {e}"));
+    let finished = writer.finish().map_err(|e| failed_at(last_ns, path, &e));
     let mut file = writer.into_inner();
-    let flushed = std::io::Write::flush(&mut file).map_err(|e| format!("flushing the log: {e}"));
+    let flushed = std::io::Write::flush(&mut file)
+        .map_err(|e| failed_at(last_ns, path, &mcap::McapError::Io(e)));
     if let Some(e) = failed {
         return Err(e);
     }

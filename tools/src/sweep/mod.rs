@@ -18,4 +18,6 @@ pub mod shard;
 pub mod summary;
 
 #[cfg(test)]
+mod panic_tests;
+#[cfg(test)]
 mod tests;

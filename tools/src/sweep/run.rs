@@ -12,10 +12,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use crossbeam::channel;
+use ferrolink_blocks::Registry;
 use ferrolink_graph::compile::parse_overrides;
 use ferrolink_graph::mcap_log::{McapRecorder, RunInfo};
 use ferrolink_graph::recorder::Tee;
-use ferrolink_graph::RunOptions;
+use ferrolink_graph::{Compiler, RunOptions};
 
 use crate::kernels;
 use crate::report::metrics::Metrics;
@@ -54,6 +55,8 @@ pub struct CaseResult {
 pub struct Options<'a> {
     /// The diagram.
     pub file: &'a Path,
+    /// The kinds the cases compile with: the tool's ([`crate::registry`]), or a test's.
+    pub registry: &'a Registry,
     /// Worker threads (at least 1).
     pub jobs: usize,
     /// Write `case-NNNN.mcap` here for every case.
@@ -148,7 +151,7 @@ fn simulate(job: &Job, opts: &Options) -> CaseOutcome {
         Ok(o) => o,
         Err(d) => return CaseOutcome::Error(d.to_string()),
     };
-    let plan = match crate::compiler().file(opts.file, &overrides) {
+    let plan = match Compiler::new(opts.registry).file(opts.file, &overrides) {
         Ok(p) => p,
         Err(e) => return CaseOutcome::Error(e.to_string()),
     };
