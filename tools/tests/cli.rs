@@ -435,6 +435,22 @@ fn resource_limits_exit_2_with_a_located_message() {
             assert!(text(&out).contains(want), "{cmd} {case}: {}", text(&out));
         }
     }
+    // A legal run whose report could not be kept in memory (1e11 steps of the paper
+    // loop) is refused at its start with the figure, not aborted by a failed allocation.
+    let huge = ferrolink(&[
+        "run",
+        "diagrams/paper_lissajous.yaml",
+        "--stop",
+        "1e8",
+        "-q",
+    ]);
+    assert_eq!(huge.status.code(), Some(1), "{}", text(&huge));
+    assert!(
+        text(&huge).contains("the report keeps its signals of the whole run in memory"),
+        "{}",
+        text(&huge)
+    );
+    assert!(!text(&huge).contains("panicked"), "{}", text(&huge));
     // Only a run above progress::LONG_RUN_STEPS announces its step count.
     let short = ferrolink(&["run", "diagrams/demo_servo.yaml", "--stop", "0.1"]);
     assert_eq!(short.status.code(), Some(0), "{}", text(&short));

@@ -4,12 +4,16 @@
 
 use std::collections::BTreeMap;
 
+use ferrolink_graph::passes::plan::{show_bytes, MAX_PLAN_BYTES};
 use ferrolink_graph::recorder::{RecordError, Recorder};
 use ferrolink_graph::report_spec::{ReportPlan, Role};
 use ferrolink_graph::{Outcome, Plan};
 
 use super::data::{RunData, Trace};
 use super::from_memory::{status_text, step_time};
+
+/// The most memory the report's samples may take: the plan's own limit.
+const MAX_REPORT_BYTES: u64 = MAX_PLAN_BYTES;
 
 /// The elements logged at one rate.
 struct Group {
@@ -87,11 +91,33 @@ impl ReportRecorder {
 
 impl Recorder for ReportRecorder {
     fn begin(&mut self, plan: &Plan) -> Result<(), RecordError> {
+        // Everything the run will keep, allocated now so no step allocates; a run too
+        // long to keep its report in memory is refused with the figure instead of
+        // aborting on a failed allocation (stop_steps may reach spec::MAX_STEPS).
+        let bytes = self.groups.iter().fold(0u64, |sum, g| {
+            let n = plan.stop_steps / g.every + 1;
+            let per_sample = 8 * (g.elements.len() as u64 + 1);
+            sum.saturating_add(n.saturating_mul(per_sample))
+        });
+        let too_long = || -> RecordError {
+            format!(
+                "the report keeps its signals of the whole run in memory, {} for {} steps, \
+                 more than the {} limit; shorten sim.stop, log less often \
+                 (`log: {{ every: N }}`), or run without the `report:` section",
+                show_bytes(bytes),
+                plan.stop_steps,
+                show_bytes(MAX_REPORT_BYTES)
+            )
+            .into()
+        };
+        if bytes > MAX_REPORT_BYTES {
+            return Err(too_long());
+        }
         for g in &mut self.groups {
             let n = (plan.stop_steps / g.every + 1) as usize;
-            g.steps.reserve(n);
+            g.steps.try_reserve_exact(n).map_err(|_| too_long())?;
             for (_, v) in &mut g.elements {
-                v.reserve(n);
+                v.try_reserve_exact(n).map_err(|_| too_long())?;
             }
         }
         Ok(())
