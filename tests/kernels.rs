@@ -100,15 +100,17 @@ fn bits(v: &[f64]) -> Vec<u64> {
 /// The generated run against the interpreted one: outcome, every recorded signal at
 /// every step, and the final continuous state.
 pub fn assert_same<K: Kernel>(plan: &Plan, kernel: K, what: &str) {
+    assert_same_over(plan, kernel, what, 100_000);
+}
+
+/// [`assert_same`] for a run that records more than `min` values (the check that the
+/// comparison covered a real run).
+pub fn assert_same_over<K: Kernel>(plan: &Plan, kernel: K, what: &str, min: usize) {
     let (o1, r1, x1) = run_with(plan, Interpreted::new(plan));
     let (o2, r2, x2) = run_with(plan, kernel);
     assert_eq!(o1.status, Status::Completed, "{what}: {:?}", o1.status);
     assert_eq!(o1, o2, "{what}");
-    assert!(
-        r1.data.len() > 100_000,
-        "{what}: recorded {}",
-        r1.data.len()
-    );
+    assert!(r1.data.len() > min, "{what}: recorded {}", r1.data.len());
     assert_eq!(r1.data.len(), r2.data.len(), "{what}");
     if let Some(i) = (0..r1.data.len()).find(|&i| r1.data[i].to_bits() != r2.data[i].to_bits()) {
         let (step, sig) = (i / plan.n_signals, i % plan.n_signals);

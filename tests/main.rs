@@ -12,6 +12,7 @@ mod invalid_cases;
 mod kernels;
 mod mcap_log;
 mod paper_loop;
+mod properties;
 mod rewiring;
 mod robustness;
 mod runs;

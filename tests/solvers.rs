@@ -1,4 +1,5 @@
 //! Solvers through whole diagrams: convergence order, tolerance, exact sample hits.
+//! Fitted orders over random decay rates and logistic curves: properties/convergence.rs.
 
 use ferrolink::graph::recorder::MemoryRecorder;
 use ferrolink::graph::{RunOptions, Simulator, Status};
