@@ -113,7 +113,8 @@ fn a_csv_plays_back_at_its_samples_between_them_and_after_them() {
             .block
             .spec()
             .outputs()[0]
-            .labels,
+            .labels()
+            .collect::<Vec<_>>(),
         ["b"]
     );
     for (k, y) in [
@@ -182,7 +183,7 @@ fn a_channel_of_an_earlier_log_plays_back_what_was_logged() {
     let replay = plan_file(&replay_path, &[]);
     let lin = &replay.blocks[replay.block_index("lin").unwrap()];
     assert_eq!(
-        lin.block.spec().outputs()[0].labels,
+        lin.block.spec().outputs()[0].labels().collect::<Vec<_>>(),
         ["y.a", "y.b"],
         "a vector field's elements are named as `export --csv` names its columns"
     );

@@ -23,6 +23,7 @@
 //! Nothing here allocates: [`Inputs`] and [`Outputs`] are views into buffers the
 //! simulator allocated once at start-up.
 
+use std::borrow::Cow;
 use std::fmt;
 
 /// When a block is evaluated.
@@ -72,10 +73,35 @@ pub struct PortSpec {
     pub name: String,
     /// Number of elements (≥ 1).
     pub width: usize,
-    /// One label per element, used as field names in logs (`x`, `y`, `z`, ...).
-    pub labels: Vec<String>,
+    /// The elements' own names, or empty when they are the defaults (see
+    /// [`PortSpec::label`]): a wide port without names costs no memory per element, so
+    /// a diagram too large to run is refused before its labels are built.
+    named: Vec<String>,
     /// Physical unit of the elements, e.g. `m`, `rad/s`, or `` for dimensionless.
     pub unit: String,
+}
+
+impl PortSpec {
+    /// The label of element `i`, used as its field name in logs: the name the block gave
+    /// it (`x`, `y`, `z`, ...), else the port's name for a one-element port, else the
+    /// index (`0`, `1`, ...).
+    pub fn label(&self, i: usize) -> Cow<'_, str> {
+        match self.named.get(i) {
+            Some(l) => Cow::Borrowed(l),
+            None if self.width == 1 => Cow::Borrowed(&self.name),
+            None => Cow::Owned(i.to_string()),
+        }
+    }
+
+    /// The labels of every element, in order (see [`PortSpec::label`]).
+    pub fn labels(&self) -> impl ExactSizeIterator<Item = Cow<'_, str>> + '_ {
+        (0..self.width).map(|i| self.label(i))
+    }
+
+    /// The labels joined by `sep`, as logs and listings show them.
+    pub fn labels_joined(&self, sep: &str) -> String {
+        self.labels().collect::<Vec<_>>().join(sep)
+    }
 }
 
 /// Everything a block declares once, at construction.
@@ -290,17 +316,16 @@ impl BlockSpec {
 }
 
 fn make_port(name: &str, width: usize, labels: &[&str], unit: &str) -> PortSpec {
-    let labels = if labels.len() == width {
+    // Labels of the wrong count fall back to the defaults, as they always have.
+    let named = if labels.len() == width {
         labels.iter().map(|s| s.to_string()).collect()
-    } else if width == 1 {
-        vec![name.to_string()]
     } else {
-        (0..width).map(|i| i.to_string()).collect()
+        Vec::new()
     };
     PortSpec {
         name: name.to_string(),
         width,
-        labels,
+        named,
         unit: unit.to_string(),
     }
 }
@@ -538,8 +563,11 @@ mod tests {
         assert!(spec.has_feedthrough(1, 1));
         assert_eq!(spec.input_offsets(), &[0, 1, 4]);
         assert_eq!(spec.output_offsets(), &[0, 2, 3]);
-        assert_eq!(spec.outputs()[0].labels, vec!["0", "1"]);
-        assert_eq!(spec.outputs()[1].labels, vec!["z"]);
+        assert_eq!(
+            spec.outputs()[0].labels().collect::<Vec<_>>(),
+            vec!["0", "1"]
+        );
+        assert_eq!(spec.outputs()[1].labels().collect::<Vec<_>>(), vec!["z"]);
         assert!(!spec.is_time_invariant());
         assert!(BlockSpec::new().time_invariant().is_time_invariant());
     }

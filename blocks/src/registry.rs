@@ -311,7 +311,8 @@ mod tests {
             let spec = b.spec();
             for p in spec.inputs().iter().chain(spec.outputs()) {
                 assert!(p.width >= 1, "{}.{} has width 0", k.name, p.name);
-                assert_eq!(p.labels.len(), p.width);
+                // Labels name log fields: an empty one would be an unnamed field.
+                assert!(p.labels().all(|l| !l.is_empty()), "{}.{}", k.name, p.name);
             }
         }
     }

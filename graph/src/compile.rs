@@ -1,4 +1,4 @@
-//! The compiler driver: the seven passes in order, each failing with all its errors.
+//! The compiler driver: the passes in order, each failing with all its errors.
 //!
 //! Kinds are looked up in a [`Registry`] value: the free functions here compile with the
 //! library's kinds, a [`Compiler`] with a user's registry (the library's kinds and their
@@ -197,6 +197,9 @@ fn compile_sources(
         Ok(i) => i,
         Err(e) => return Err(fail(sources, e)),
     };
+    if let Err(e) = plan::fits_in_memory(&sources, &inst.blocks) {
+        return Err(fail(sources, e));
+    }
     let wired = match wire::wire(&sources, inst) {
         Ok(w) => w,
         Err(e) => return Err(fail(sources, e)),

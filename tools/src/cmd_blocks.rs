@@ -116,7 +116,7 @@ fn ports_text(spec: &BlockSpec) -> String {
                 p.name.clone(),
                 p.width.to_string(),
                 unit,
-                p.labels.join(", "),
+                p.labels_joined(", "),
             ]);
         }
     };

@@ -100,7 +100,7 @@ pub fn channel_plans(plan: &Plan) -> Vec<ChannelPlan> {
                 name = format!("{base}_{n}");
                 n += 1;
             }
-            metadata.insert(format!("labels.{name}"), port.labels.join(","));
+            metadata.insert(format!("labels.{name}"), port.labels_joined(","));
             if !port.unit.is_empty() {
                 metadata.insert(format!("unit.{name}"), port.unit.clone());
             }

@@ -8,6 +8,7 @@ use ferrolink_blocks::rng;
 use ferrolink_blocks::Block;
 
 use crate::diag::{Diagnostic, Diagnostics};
+use crate::passes::instantiate::Inst;
 use crate::passes::rates::Rate;
 use crate::passes::wire::{PortWire, Wired};
 use crate::source::{FileId, Sources};
@@ -167,7 +168,8 @@ pub struct PlanBytes {
 
 impl PlanBytes {
     /// Bytes per signal element: the signal buffer, the executor's two per-signal index
-    /// tables (owner, port), and the port's label (a `String`, usually heap-allocated).
+    /// tables (owner, port), and a label (a `String`; only elements a block names have
+    /// one, so this over-counts wide unnamed ports, on the safe side).
     pub const PER_SIGNAL: u64 = 8 + 2 * 8 + 32;
     /// Bytes per input element: the input buffer, its label and at worst one gather.
     pub const PER_INPUT: u64 = 8 + 32 + 24;
@@ -222,11 +224,19 @@ pub fn show_bytes(bytes: u64) -> String {
     }
 }
 
+/// The pass that refuses a plan above [`MAX_PLAN_BYTES`], run as soon as the blocks
+/// exist (their specs give the widths), before wiring builds per-element tables.
+pub fn fits_in_memory(sources: &Sources, blocks: &[Inst]) -> Result<(), Diagnostics> {
+    match too_big(sources, blocks) {
+        Some(d) => Err(Diagnostics(vec![d])),
+        None => Ok(()),
+    }
+}
+
 /// The error for a plan above [`MAX_PLAN_BYTES`], at the entry of its largest block (the
 /// one most worth shrinking), or `None` when it fits.
-fn too_big(sources: &Sources, w: &Wired) -> Option<Diagnostic> {
-    let sizes: Vec<PlanBytes> = w
-        .blocks
+fn too_big(sources: &Sources, blocks: &[Inst]) -> Option<Diagnostic> {
+    let sizes: Vec<PlanBytes> = blocks
         .iter()
         .map(|b| PlanBytes::of(b.block.spec()))
         .collect();
@@ -240,7 +250,7 @@ fn too_big(sources: &Sources, w: &Wired) -> Option<Diagnostic> {
         .rev() // max_by_key keeps the last of equals: the first in file order.
         .max_by_key(|(_, s)| s.bytes())
         .expect("a plan above the limit has blocks");
-    let b = &w.blocks[big];
+    let b = &blocks[big];
     let path = [PathSeg::Key("blocks".into()), PathSeg::Index(b.entry)];
     Some(
         Diagnostic::at(
@@ -264,7 +274,7 @@ fn too_big(sources: &Sources, w: &Wired) -> Option<Diagnostic> {
             b.path,
             b.kind.name,
             show_bytes(size.bytes()),
-            w.blocks.len()
+            blocks.len()
         ))
         .help("reduce the widths, the number of blocks or the delays' buffers (a longer `sim.dt`)"),
     )
@@ -277,10 +287,6 @@ pub fn plan(
     rates: Vec<Rate>,
     schedule: Vec<usize>,
 ) -> Result<Plan, (Sources, Diagnostics)> {
-    // Before any buffer exists: the simulator allocates them from these counts.
-    if let Some(d) = too_big(&sources, &w) {
-        return Err((sources, Diagnostics(vec![d])));
-    }
     let stop_steps = (w.sim.stop / w.sim.dt).round() as u64;
     let (mut ns, mut ni, mut nxc, mut nxd) = (0, 0, 0, 0);
     // Start of every output port in the signal buffer: blocks' outputs are contiguous,

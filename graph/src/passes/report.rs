@@ -234,12 +234,9 @@ impl ReportCx<'_> {
             } else {
                 format!("{base}[{e}]")
             };
-            let label = port
-                .labels
-                .get(pe)
+            let label = Some(port.label(pe))
                 .filter(|l| !l.is_empty())
-                .cloned()
-                .unwrap_or_else(|| name.clone());
+                .map_or_else(|| name.clone(), |l| l.into_owned());
             out.push(ReportElement {
                 name,
                 block: b,

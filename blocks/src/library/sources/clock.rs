@@ -68,7 +68,7 @@ mod tests {
         assert_eq!(h.spec().outputs().len(), 1);
         let t = &h.spec().outputs()[0];
         assert_eq!((t.name.as_str(), t.width, t.unit.as_str()), ("t", 1, "s"));
-        assert_eq!(t.labels, vec!["t"]);
+        assert_eq!(t.labels().collect::<Vec<_>>(), vec!["t"]);
         assert_eq!(h.spec().n_continuous() + h.spec().n_discrete(), 0);
     }
 

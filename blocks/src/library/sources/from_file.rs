@@ -293,11 +293,11 @@ mod tests {
         assert!(spec.inputs().is_empty());
         assert_eq!(spec.outputs().len(), 1);
         assert_eq!(spec.outputs()[0].name, "y");
-        assert_eq!(spec.outputs()[0].labels, ["a", "b"]);
+        assert_eq!(spec.outputs()[0].labels().collect::<Vec<_>>(), ["a", "b"]);
         assert_eq!(spec.n_continuous() + spec.n_discrete(), 0);
         assert_eq!(spec.sample(), SampleTime::Continuous);
         let h = harness("{ file: data.csv, columns: [b] }");
-        assert_eq!(h.spec().outputs()[0].labels, ["b"]);
+        assert_eq!(h.spec().outputs()[0].labels().collect::<Vec<_>>(), ["b"]);
     }
 
     #[test]

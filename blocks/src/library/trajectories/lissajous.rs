@@ -126,7 +126,10 @@ mod tests {
         let names: Vec<_> = h.spec().outputs().iter().map(|p| p.name.as_str()).collect();
         assert_eq!(names, ["pos", "vel", "acc"]);
         assert!(h.spec().outputs().iter().all(|p| p.width == 3));
-        assert_eq!(h.spec().outputs()[0].labels, ["x", "y", "z"]);
+        assert_eq!(
+            h.spec().outputs()[0].labels().collect::<Vec<_>>(),
+            ["x", "y", "z"]
+        );
         assert_eq!(h.spec().n_continuous() + h.spec().n_discrete(), 0);
     }
 
