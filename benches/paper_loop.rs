@@ -5,11 +5,19 @@
 //! checked bit-identical by `tests/fused_matches.rs`, and here again on the final plant
 //! state after the full flight).
 //!
+//! The rewired loop `diagrams/paper_x_pid.yaml` (the x axis on a PID, a structure the
+//! tool ships no kernel for) runs too, on the interpreter and on its generated kernel
+//! (`tests/kernels/paper_x_pid.rs`: the code `ferrolink run --compile` generates and
+//! builds for it, under another type name). There is no hand-fused twin of it: its
+//! rows' "/ fused" is against the paper loop's, which does a little more work (an
+//! eight-block axis where it has two blocks; compare the two diagrams' interpreter rows).
+//!
 //! `cargo bench --bench paper_loop` prints a Markdown table of medians, and each mode's
 //! fastest run. `REPEAT=N` (default 5) sets the runs per mode, `STOP=S` shortens the
-//! flight, `ONLY=name` (one of `none`, `generated`, `default`, `every`, `fused`) runs one
-//! mode once, for a profiler. `generated` is the framework on the kernel `ferrolink
-//! codegen` generates for the diagram (`tools/src/kernels/paper_lissajous.rs`).
+//! flight, `ONLY=name` (one of `none`, `generated`, `default`, `every`, `fused`,
+//! `x_pid`, `x_pid_generated`) runs one mode once, for a profiler. `generated` is the
+//! framework on the kernel `ferrolink codegen` generates for the diagram
+//! (`tools/src/kernels/paper_lissajous.rs`).
 //!
 //! Besides wall time it reports CPU time per thread (Linux `/proc`): the simulation
 //! thread's, and the MCAP writer thread's. On a machine shared with other work, wall time
@@ -26,14 +34,19 @@ mod paper_plan;
 mod kernel {
     include!("../tools/src/kernels/paper_lissajous.rs");
 }
+/// The rewired loop's kernel (`tests/kernels.rs` checks it is current).
+mod x_pid_kernel {
+    include!("../tests/kernels/paper_x_pid.rs");
+}
 
 use std::hint::black_box;
 
 use common::{env, median, timed, Times};
+use ferrolink::graph::compile::parse_overrides;
 use ferrolink::graph::mcap_log::{McapRecorder, RunInfo};
 use ferrolink::graph::recorder::{NullRecorder, Recorder};
 use ferrolink::graph::sim::Kernel;
-use ferrolink::graph::{Plan, RunOptions, Simulator, Status};
+use ferrolink::graph::{compile_file, Plan, RunOptions, Simulator, Status};
 use paper_plan::paper_plan;
 
 /// How a mode logs.
@@ -44,19 +57,48 @@ enum Log {
     Everything,
 }
 
-/// The plan of a mode that logs as `log` says.
-fn plan(stop: f64, log: Log) -> Plan {
-    paper_plan(stop, log == Log::Everything)
+/// Which diagram a framework mode flies.
+#[derive(Clone, Copy, PartialEq)]
+enum Diagram {
+    /// `diagrams/paper_lissajous.yaml`.
+    Paper,
+    /// `diagrams/paper_x_pid.yaml`: the x axis on a PID.
+    XPid,
+}
+
+/// The plan of a mode that flies `diagram` and logs as `log` says.
+fn plan(stop: f64, diagram: Diagram, log: Log) -> Plan {
+    match diagram {
+        Diagram::Paper => paper_plan(stop, log == Log::Everything),
+        Diagram::XPid => {
+            let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+            let set = parse_overrides(&[format!("sim.stop={stop}")]).expect("override");
+            compile_file(&root.join("diagrams/paper_x_pid.yaml"), &set)
+                .unwrap_or_else(|e| panic!("{e}"))
+        }
+    }
 }
 
 /// One framework run: its times, the log's messages and bytes, the final plant state;
-/// with `generated`, evaluated by the generated kernel instead of the interpreter.
-fn framework(plan: &Plan, log: Log, generated: bool) -> (Times, u64, u64, Vec<f64>) {
-    if generated {
-        let k = kernel::PaperLissajous::new(plan).unwrap_or_else(|e| panic!("{e}"));
-        framework_with(plan, log, Simulator::with_kernel(plan, k))
-    } else {
-        framework_with(plan, log, Simulator::new(plan))
+/// with `generated`, evaluated by the diagram's generated kernel instead of the
+/// interpreter.
+fn framework(
+    plan: &Plan,
+    diagram: Diagram,
+    log: Log,
+    generated: bool,
+) -> (Times, u64, u64, Vec<f64>) {
+    let fail = |e: ferrolink::graph::sim::KernelError| -> ! { panic!("{e}") };
+    match (generated, diagram) {
+        (false, _) => framework_with(plan, log, Simulator::new(plan)),
+        (true, Diagram::Paper) => {
+            let k = kernel::PaperLissajous::new(plan).unwrap_or_else(|e| fail(e));
+            framework_with(plan, log, Simulator::with_kernel(plan, k))
+        }
+        (true, Diagram::XPid) => {
+            let k = x_pid_kernel::PaperXPid::new(plan).unwrap_or_else(|e| fail(e));
+            framework_with(plan, log, Simulator::with_kernel(plan, k))
+        }
     }
 }
 
@@ -95,27 +137,38 @@ fn fused(stop: f64) -> (Times, Vec<f64>) {
     (times, f.x[..fused_paper::PLANT].to_vec())
 }
 
-/// A mode: how the framework logs and whether it runs the generated kernel, or the
-/// fused loop (`None`).
-type Mode = Option<(Log, bool)>;
+/// A mode: the diagram the framework flies, how it logs and whether it runs the
+/// generated kernel; or the fused loop (`None`).
+type Mode = Option<(Diagram, Log, bool)>;
 
-const MODES: [(&str, Mode); 6] = [
-    ("framework, no log (NullRecorder)", Some((Log::None, false))),
+const MODES: [(&str, Mode); 8] = [
+    (
+        "framework, no log (NullRecorder)",
+        Some((Diagram::Paper, Log::None, false)),
+    ),
     (
         "framework, generated kernel, no log",
-        Some((Log::None, true)),
+        Some((Diagram::Paper, Log::None, true)),
     ),
     (
         "framework, default MCAP log (100 Hz)",
-        Some((Log::Default, false)),
+        Some((Diagram::Paper, Log::Default, false)),
     ),
     (
         "framework, generated kernel, default MCAP log",
-        Some((Log::Default, true)),
+        Some((Diagram::Paper, Log::Default, true)),
     ),
     (
         "framework, MCAP every signal every step",
-        Some((Log::Everything, false)),
+        Some((Diagram::Paper, Log::Everything, false)),
+    ),
+    (
+        "rewired (x on a PID), interpreter, no log",
+        Some((Diagram::XPid, Log::None, false)),
+    ),
+    (
+        "rewired (x on a PID), its generated kernel (`run --compile`), no log",
+        Some((Diagram::XPid, Log::None, true)),
     ),
     ("hand-fused loop", None),
 ];
@@ -133,7 +186,7 @@ fn main() {
     );
     let plans: Vec<Option<Plan>> = MODES
         .iter()
-        .map(|(_, m)| m.map(|(l, _)| plan(stop, l)))
+        .map(|(_, m)| m.map(|(d, l, _)| plan(stop, d, l)))
         .collect();
     let mut times: Vec<Vec<Times>> = vec![Vec::new(); MODES.len()];
     let mut logs = vec![(0u64, 0u64); MODES.len()];
@@ -142,8 +195,8 @@ fn main() {
     for _ in 0..repeat {
         for (i, (_, mode)) in MODES.iter().enumerate() {
             let t = match (mode, &plans[i]) {
-                (Some((l, g)), Some(p)) => {
-                    let (t, n, b, x) = framework(p, *l, *g);
+                (Some((d, l, g)), Some(p)) => {
+                    let (t, n, b, x) = framework(p, *d, *l, *g);
                     (logs[i], finals[i]) = ((n, b), x);
                     t
                 }
@@ -157,11 +210,20 @@ fn main() {
         }
     }
     let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    // The paper modes against the fused loop, the rewired ones against its interpreter.
+    let reference = |i: usize| match MODES[i].1 {
+        Some((Diagram::XPid, _, _)) => MODES
+            .iter()
+            .position(|(_, m)| *m == Some((Diagram::XPid, Log::None, false)))
+            .expect("the rewired loop's interpreter mode"),
+        _ => FUSED,
+    };
     for (i, (name, _)) in MODES.iter().enumerate() {
         assert_eq!(
             bits(&finals[i]),
-            bits(&finals[FUSED]),
-            "{name}: final plant state differs from the fused loop's"
+            bits(&finals[reference(i)]),
+            "{name}: final plant state differs from {}'s",
+            MODES[reference(i)].0
         );
     }
     let med = |i: usize, f: fn(&Times) -> f64| median(times[i].iter().map(f).collect());
@@ -187,11 +249,11 @@ fn main() {
             (n, b) => format!("{n} messages, {:.0} MB", b as f64 / 1e6),
         };
         let (writer, vs_unlogged) = match (mode, logs[i]) {
-            (Some((_, generated)), (n, _)) if n > 0 => {
+            (Some((diagram, _, generated)), (n, _)) if n > 0 => {
                 // Against the unlogged run of the same kernel.
                 let u = MODES
                     .iter()
-                    .position(|(_, m)| *m == Some((Log::None, *generated)))
+                    .position(|(_, m)| *m == Some((*diagram, Log::None, *generated)))
                     .expect("an unlogged mode of each kernel");
                 (
                     format!("{:.3}", other[i]),
@@ -213,8 +275,9 @@ fn main() {
         );
     }
     println!(
-        "\nsteps/s and real-time factor from wall time; final plant state of every mode \
-         bit-identical to the fused loop's."
+        "\nsteps/s and real-time factor from wall time; final plant state of every paper \
+         mode bit-identical to the fused loop's, of the rewired loop's kernel to its \
+         interpreter's. The rewired rows' / fused is against the paper loop's fused twin."
     );
 }
 
@@ -224,9 +287,15 @@ fn run_only(only: &str, stop: f64) {
         "none" => Log::None,
         "default" => Log::Default,
         "every" => Log::Everything,
-        "generated" => {
-            let (t, _, _, _) = framework(&plan(stop, Log::None), Log::None, true);
-            println!("generated kernel: {:.3} s wall, {:.3} s CPU", t.wall, t.cpu);
+        "generated" | "x_pid" | "x_pid_generated" => {
+            let diagram = if only == "generated" {
+                Diagram::Paper
+            } else {
+                Diagram::XPid
+            };
+            let p = plan(stop, diagram, Log::None);
+            let (t, _, _, _) = framework(&p, diagram, Log::None, only != "x_pid");
+            println!("{only}: {:.3} s wall, {:.3} s CPU", t.wall, t.cpu);
             return;
         }
         "fused" => {
@@ -234,9 +303,11 @@ fn run_only(only: &str, stop: f64) {
             println!("hand-fused: {:.3} s wall, {:.3} s CPU", t.wall, t.cpu);
             return;
         }
-        _ => panic!("ONLY must be none, generated, default, every or fused, got {only}"),
+        _ => panic!(
+            "ONLY must be none, generated, default, every, fused, x_pid or x_pid_generated, got {only}"
+        ),
     };
-    let (t, n, _, _) = framework(&plan(stop, log), log, false);
+    let (t, n, _, _) = framework(&plan(stop, Diagram::Paper, log), Diagram::Paper, log, false);
     println!(
         "framework ({only}): {:.3} s wall, {:.3} s CPU, {:.3} s CPU in other threads, {n} messages",
         t.wall, t.cpu, t.other

@@ -32,10 +32,12 @@ kernel!(
     baseline_expression_pid,
     "kernels/baseline_expression_pid.rs"
 );
+kernel!(paper_x_pid, "kernels/paper_x_pid.rs");
 
-/// (diagram, kernel type name, committed file): the tool's compiled kernels, and one
-/// with discrete states kept for this test.
-const KERNELS: [(&str, &str, &str); 6] = [
+/// (diagram, kernel type name, committed file): the tool's compiled kernels, one with
+/// discrete states kept for this test, and the rewired loop's, which `run --compile`
+/// builds on demand and `benches/paper_loop.rs` times.
+const KERNELS: [(&str, &str, &str); 7] = [
     (
         "diagrams/paper_lissajous.yaml",
         "PaperLissajous",
@@ -65,6 +67,11 @@ const KERNELS: [(&str, &str, &str); 6] = [
         "diagrams/baseline_expression_pid.yaml",
         "BaselineExpressionPid",
         "tests/kernels/baseline_expression_pid.rs",
+    ),
+    (
+        "diagrams/paper_x_pid.yaml",
+        "PaperXPid",
+        "tests/kernels/paper_x_pid.rs",
     ),
 ];
 
@@ -172,6 +179,15 @@ fn the_helix_and_baseline_kernels_give_the_interpreters_bits() {
     let p = plan(5);
     let k = ok(baseline_expression_pid::BaselineExpressionPid::new(&p));
     assert_same(&p, k, "baseline_expression_pid");
+}
+
+#[test]
+fn the_rewired_loops_kernel_gives_the_interpreters_bits() {
+    // The x axis on a PID: a structure the tool has no kernel for, whose kernel
+    // `run --compile` generates and builds (the same text, under another type name).
+    let p = plan_file(&root().join(KERNELS[6].0), &["sim.stop=3"]);
+    let k = paper_x_pid::PaperXPid::new(&p).unwrap_or_else(|e| panic!("{e}"));
+    assert_same(&p, k, "paper_x_pid");
 }
 
 #[test]

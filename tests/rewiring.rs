@@ -162,6 +162,27 @@ fn the_x_axis_swapped_to_a_pid() {
 }
 
 #[test]
+fn the_committed_x_on_a_pid_diagram_is_the_readme_edit() {
+    // diagrams/paper_x_pid.yaml (the rewired loop `run --compile` and the paper_loop bench
+    // fly) is the edit above, below its own header comment and description.
+    let original = std::fs::read_to_string(root().join("diagrams/paper_lissajous.yaml")).unwrap();
+    let edited = apply(&original, &diff_blocks("diagrams/README.md")[0]).unwrap();
+    let committed = std::fs::read_to_string(root().join("diagrams/paper_x_pid.yaml")).unwrap();
+    let body = |t: &str| -> Vec<String> {
+        t.lines()
+            .skip_while(|l| l.starts_with('#'))
+            .filter(|l| !l.starts_with("description:"))
+            .map(str::to_string)
+            .collect()
+    };
+    assert_eq!(
+        body(&committed),
+        body(&edited),
+        "diagrams/paper_x_pid.yaml is not the README's x-on-a-PID edit of paper_lissajous.yaml"
+    );
+}
+
+#[test]
 fn a_position_bias_shifts_the_flight_by_the_bias() {
     let p = rewired("diagrams/README.md", 4, 1);
     assert_eq!(p.blocks[p.block_index("gps").unwrap()].kind, "sensor");

@@ -18,7 +18,8 @@ use crate::report::summary::summary as report_summary;
 /// How many final values the summary prints before eliding the rest.
 const MAX_FINAL_LINES: usize = 40;
 
-/// Runs `file`, logging to `out` when given.
+/// Runs `file`, logging to `out` when given; with `compile`, on a kernel compiled on
+/// demand when the tool has none for its structure.
 pub fn run(
     file: &Path,
     mut set: Vec<String>,
@@ -26,9 +27,20 @@ pub fn run(
     out: Option<&Path>,
     quiet: bool,
     interpreted: bool,
+    compile: bool,
 ) -> u8 {
     if let Some(s) = stop {
         set.push(format!("sim.stop={s}"));
+    }
+    let plan = match crate::compile(file, &set) {
+        Ok(p) => p,
+        Err(code) => return code,
+    };
+    // Before the Ctrl-C handler: Ctrl-C during a kernel's compilation ends the tool.
+    if compile {
+        if let Some(code) = crate::ondemand::run_compiled(&plan, file, quiet) {
+            return code;
+        }
     }
     // Ctrl-C stops the run at the next check (every 1024 steps); the log is finished
     // and says why it stopped.
@@ -37,10 +49,6 @@ pub fn run(
         let cancel = cancel.clone();
         let _ = ctrlc::set_handler(move || cancel.store(true, Ordering::Relaxed));
     }
-    let plan = match crate::compile(file, &set) {
-        Ok(p) => p,
-        Err(code) => return code,
-    };
     // A long run says so before it starts, on any stderr (the bar needs a terminal), so
     // a run that takes hours is not mistaken for a hang.
     if !quiet && plan.stop_steps > crate::progress::LONG_RUN_STEPS {

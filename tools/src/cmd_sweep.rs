@@ -44,6 +44,8 @@ pub struct Args {
     pub quiet: bool,
     /// Never use a compiled kernel.
     pub interpreted: bool,
+    /// Run on a kernel compiled on demand when the tool has none for the structure.
+    pub compile: bool,
 }
 
 /// Runs the sweep (or the merge) and returns the exit code.
@@ -56,7 +58,16 @@ pub fn sweep(args: Args) -> u8 {
         return crate::DIAGRAM_ERROR;
     };
     match prepare(&file, &args) {
-        Ok(p) => execute(&file, &args, p),
+        Ok(p) => {
+            // The cases share the base case's structure (a `--set` changes values): its
+            // kernel runs them all, in the kernel's binary, which prepares them again.
+            if args.compile {
+                if let Some(code) = crate::ondemand::run_compiled(&p.base, &file, args.quiet) {
+                    return code;
+                }
+            }
+            execute(&file, &args, p)
+        }
         Err(Some(e)) => {
             eprintln!("error: {e}");
             crate::DIAGRAM_ERROR
@@ -75,6 +86,8 @@ struct Prepared {
     columns: Vec<summary::Column>,
     description: String,
     fingerprint: String,
+    /// The diagram with the fixed overrides.
+    base: ferrolink_graph::Plan,
 }
 
 /// Parses and checks everything before a case runs. `Err(None)`: the error is printed.
@@ -165,6 +178,7 @@ fn prepare(file: &Path, args: &Args) -> Result<Prepared, Option<String>> {
     }
     Ok(Prepared {
         fingerprint: fingerprint(&base, &sets, args.seeds),
+        base,
         axes,
         shard,
         jobs,

@@ -30,6 +30,7 @@ mod cmd_test;
 mod escape;
 mod graph_view;
 mod kernels;
+mod ondemand;
 mod progress;
 mod report;
 mod sweep;
@@ -79,6 +80,11 @@ enum Command {
         /// compiled kernel for the diagram's structure (the results are the same).
         #[arg(long)]
         interpreted: bool,
+        /// When the tool has no compiled kernel for the diagram's structure, compile one
+        /// with cargo (the first time; then from the cache) and run on it: the same
+        /// results, about 2.8x faster. Without a toolchain, runs on the interpreter.
+        #[arg(long, conflicts_with = "interpreted")]
+        compile: bool,
     },
     /// Summarise an MCAP log: channels, counts, time range, run metadata.
     Inspect {
@@ -197,6 +203,9 @@ enum Command {
         /// Evaluate through the interpreter, not a compiled kernel (as for `run`).
         #[arg(long)]
         interpreted: bool,
+        /// Run the cases on a kernel compiled on demand (as for `run`).
+        #[arg(long, conflicts_with_all = ["interpreted", "collect"])]
+        compile: bool,
     },
     /// Run YAML test cases: a diagram plus `expect` assertions on its signals.
     Test {
@@ -245,7 +254,16 @@ pub fn main_with_registry(registry: Registry) -> ExitCode {
             out,
             quiet,
             interpreted,
-        } => cmd_run::run(&file, set, stop, out.as_deref(), quiet, interpreted),
+            compile,
+        } => cmd_run::run(
+            &file,
+            set,
+            stop,
+            out.as_deref(),
+            quiet,
+            interpreted,
+            compile,
+        ),
         Command::Inspect { file } => cmd_inspect::inspect(&file),
         Command::Export { file, csv } => cmd_export::export(&file, &csv),
         Command::Rerun { file, out } => cmd_rerun::rerun(&file, out.as_deref()),
@@ -271,6 +289,7 @@ pub fn main_with_registry(registry: Registry) -> ExitCode {
             collect,
             quiet,
             interpreted,
+            compile,
         } => cmd_sweep::sweep(cmd_sweep::Args {
             file,
             set,
@@ -283,6 +302,7 @@ pub fn main_with_registry(registry: Registry) -> ExitCode {
             collect,
             quiet,
             interpreted,
+            compile,
         }),
     };
     ExitCode::from(code)

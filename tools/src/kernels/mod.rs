@@ -51,6 +51,11 @@ macro_rules! compiled_kernels {
             })*
             Err(opts)
         }
+
+        /// Whether the tool ships a compiled kernel of the structure of layout `layout`.
+        fn shipped(layout: u64) -> bool {
+            false $(|| layout == $module::LAYOUT)*
+        }
     };
 }
 
@@ -126,6 +131,13 @@ pub struct Simulated {
     pub signals: Vec<f64>,
     /// The compiled kernel that evaluated it, or `None` for the interpreter.
     pub kernel: Option<&'static str>,
+}
+
+/// Whether the tool has a compiled kernel of `plan`'s structure: one of the user's
+/// ([`crate::main_with_kernels`]) or one it ships.
+pub fn has_kernel(plan: &Plan) -> bool {
+    let layout = layout_fingerprint(plan);
+    crate::user_kernels().iter().any(|k| k.layout == layout) || shipped(layout)
 }
 
 /// Runs `plan` into `rec`, on its compiled kernel when the tool has one for its
