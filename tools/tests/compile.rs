@@ -4,8 +4,10 @@
 //!
 //! Ignored by default, because it runs cargo on a kernel crate (release): CI runs it once
 //! (`.ci/run`), after the release build of `examples/custom-block/`, whose compiled
-//! dependencies it reuses through the shared target folder, so that it compiles only the
-//! kernel crate (about a minute on the 2-core VM this was written on).
+//! third-party dependencies it reuses through the workspace's target folder. Measured on
+//! the shared 2-core VM this was written on: 6 s when the ferrolink crates are compiled
+//! for release already, 113 s wall (43 s of CPU) when they are compiled again (after a
+//! change to their source), minutes when nothing is.
 //!
 //! `cargo test -p ferrolink-tools --test compile -- --ignored --nocapture`
 

@@ -3,7 +3,8 @@
 //! current and give the interpreter's bits). A run whose plan has the structure of one of
 //! them uses it, whatever its parameter values, seed or stop time: `ferrolink run` and
 //! `ferrolink sweep` of the paper diagrams and their `--set` variants run about 2.7x
-//! faster, with the same results to the bit. Any other plan runs on the interpreter.
+//! faster, with the same results to the bit. Any other plan runs on the interpreter, or,
+//! with `--compile`, on a kernel compiled for it on demand (`crate::ondemand`).
 //!
 //! To add one: `ferrolink codegen FILE > tools/src/kernels/NAME.rs`, a line in the
 //! `compiled_kernels!` list below, and an entry in `tests/kernels.rs`.

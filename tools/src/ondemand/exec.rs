@@ -17,7 +17,11 @@ pub fn hand_over(binary: &Path, key: &str) -> Result<u8, String> {
     let argv0 = args.next().unwrap_or_default();
     let mut cmd = Command::new(binary);
     cmd.args(args).env(CHILD_ENV, key);
-    let fail = |e: std::io::Error| format!("cannot run {}: {e}", binary.display());
+    // A binary that cannot be started is removed, so that the next run compiles it again.
+    let fail = |e: std::io::Error| {
+        let _ = std::fs::remove_file(binary);
+        format!("cannot run {}: {e}", binary.display())
+    };
     #[cfg(unix)]
     {
         use std::io::Write as _;

@@ -45,7 +45,8 @@ pub fn run_compiled(plan: &Plan, file: &Path, quiet: bool) -> Option<u8> {
     match obtain_and_hand_over(plan, file, quiet) {
         Ok(code) => Some(code),
         Err(why) => {
-            eprintln!("note: --compile: {why}; running on the interpreter");
+            eprintln!("note: --compile: {why}");
+            eprintln!("note: running on the interpreter (the same results, slower)");
             None
         }
     }
@@ -64,7 +65,7 @@ fn obtain_and_hand_over(plan: &Plan, file: &Path, quiet: bool) -> Result<u8, Str
     if let Some(pb) = plan
         .blocks
         .iter()
-        .find(|pb| Registry::library().find(&pb.kind).is_none())
+        .find(|pb| Registry::library().find(pb.kind).is_none())
     {
         return Err(format!(
             "block `{}` is of kind `{}`, which is not a library kind; kernels compiled on \
