@@ -9,7 +9,8 @@
 # No kernel of this structure ships with the tool: it is the example of a user's own
 # diagram, the interpreter's case, and `run --compile` builds its kernel on demand:
 #   cargo run --release -p ferrolink-tools -- run --compile diagrams/paper_x_pid.yaml
-# Measured (seed 0, 20..25 s, tests/rewiring.rs): x RMSE 3.3 cm (the paper's axis 1.0 cm).
+# Measured (seed 0): x RMSE 3.3 cm over 20..25 s (tests/rewiring.rs; the paper's axis
+# 1.0 cm), 7.3 cm after the 20 s ascent over the 180 s flight (the paper's axis 2.6 cm).
 version: 1
 description: The paper loop (Figure 3) on the Lissajous, all disturbances, its x axis on a PID
 sim: { dt: 0.001, stop: 180, solver: rk4, seed: 0 }

@@ -82,8 +82,8 @@ enum Command {
         interpreted: bool,
         /// When the tool has no compiled kernel for the diagram's structure, compile one
         /// with cargo (the first time; then from the cache) and run on it: the same
-        /// results, 2.6x faster on the paper loop. Without a toolchain (or the source the
-        /// tool was built from), runs on the interpreter with a note.
+        /// results, 2.6x faster on the paper loop. When it cannot (no toolchain, the
+        /// source the tool was built from gone), runs on the interpreter with a note.
         #[arg(long, conflicts_with = "interpreted")]
         compile: bool,
     },
