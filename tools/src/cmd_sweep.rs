@@ -26,6 +26,8 @@ pub struct Args {
     pub file: Option<PathBuf>,
     /// `--set NAME=SPEC` arguments.
     pub set: Vec<String>,
+    /// `--set-file FILE`: fixed overrides, before the `--set`s.
+    pub set_file: Option<PathBuf>,
     /// `--stop S`: `--set sim.stop=S`.
     pub stop: Option<f64>,
     /// Replicates per grid point.
@@ -83,7 +85,25 @@ fn prepare(file: &Path, args: &Args) -> Result<Prepared, Option<String>> {
     if let Some(s) = args.stop {
         sets.push(format!("sim.stop={s}"));
     }
-    let axes = cases::parse_axes(&sets)?;
+    let mut axes = cases::parse_axes(&sets)?;
+    if let Some(f) = &args.set_file {
+        // Each entry is one fixed value, taken as it is (not as a SPEC: a value with a
+        // comma or colon stays one value), unless a `--set` names it too.
+        let entries = crate::set_file::read(f)?;
+        let kept = crate::set_file::merge(&entries, &sets);
+        let fixed: Vec<Axis> = kept[..kept.len() - sets.len()]
+            .iter()
+            .filter_map(|e| e.split_once('='))
+            .map(|(n, v)| Axis {
+                name: n.to_string(),
+                values: vec![v.to_string()],
+            })
+            .collect();
+        let mut file_sets: Vec<String> = kept[..kept.len() - sets.len()].to_vec();
+        file_sets.append(&mut sets);
+        sets = file_sets;
+        axes.splice(0..0, fixed);
+    }
     let shard = args.shard.as_deref().map(Shard::parse).transpose()?;
     if args.seeds == 0 {
         return Err(Some("`--seeds 0`: a sweep needs at least one seed".into()));

@@ -27,13 +27,16 @@ mod cmd_rerun;
 mod cmd_run;
 mod cmd_sweep;
 mod cmd_test;
+mod cmd_tune;
 mod escape;
 mod graph_view;
 mod kernels;
 mod progress;
 mod report;
+mod set_file;
 mod sweep;
 mod test_expect;
+mod tune;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -65,6 +68,10 @@ enum Command {
         /// or `sim.field=value` (the value is YAML). Repeatable.
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
+        /// Overrides from a YAML file of `NAME: VALUE` lines (e.g. `tune`'s best.yaml),
+        /// applied before `--set` (a `--set` of the same NAME wins).
+        #[arg(long, value_name = "FILE.yaml")]
+        set_file: Option<PathBuf>,
         /// Stop time in seconds (same as `--set sim.stop=S`).
         #[arg(long, value_name = "S")]
         stop: Option<f64>,
@@ -169,6 +176,10 @@ enum Command {
         /// Repeatable; NAME as for `run`.
         #[arg(long = "set", value_name = "NAME=SPEC")]
         set: Vec<String>,
+        /// Fixed overrides from a YAML file of `NAME: VALUE` lines (e.g. `tune`'s
+        /// best.yaml), the same in every case; a `--set` of the same NAME wins.
+        #[arg(long, value_name = "FILE.yaml")]
+        set_file: Option<PathBuf>,
         /// Stop time in seconds (same as `--set sim.stop=S`).
         #[arg(long, value_name = "S")]
         stop: Option<f64>,
@@ -189,7 +200,7 @@ enum Command {
         #[arg(long, value_name = "I/N")]
         shard: Option<String>,
         /// Merge DIR/summary.shard-*-of-N.csv into DIR/summary.csv and summary.md.
-        #[arg(long, value_name = "DIR", conflicts_with_all = ["file", "set", "stop", "jobs", "mcap", "shard"])]
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["file", "set", "set_file", "stop", "jobs", "mcap", "shard"])]
         collect: Option<PathBuf>,
         /// Print nothing but errors.
         #[arg(long, short)]
@@ -197,6 +208,71 @@ enum Command {
         /// Evaluate through the interpreter, not a compiled kernel (as for `run`).
         #[arg(long)]
         interpreted: bool,
+    },
+    /// Choose parameters by optimisation: CMA-ES over runs of the diagram, minimising a
+    /// formula over the report metrics aggregated over seeds. Writes DIR/best.yaml (a
+    /// `--set-file`), history.csv, summary.md and convergence.png.
+    ///
+    /// The search starts from the diagram's own values. Each candidate runs on the same
+    /// `--seeds` seeds (replicate r as in `sweep`); a diverged or failed run scores
+    /// `--penalty`. The result depends only on the inputs and `--rng-seed`, not on
+    /// `--jobs`. Ctrl-C stops after keeping every finished generation; `--resume DIR`
+    /// continues to the result an uninterrupted run gives.
+    Tune {
+        /// The diagram file (optional with `--resume`).
+        #[arg(required_unless_present = "resume")]
+        file: Option<PathBuf>,
+        /// A parameter to tune and its range: `NAME=lo:hi`, or `NAME=lo:hi:log` for one
+        /// searched by its exponent (gains spanning decades). NAME as for `--set`.
+        /// Repeatable.
+        #[arg(long = "param", value_name = "NAME=lo:hi[:log]")]
+        param: Vec<String>,
+        /// The formula to minimise, over one run's metrics: the sweep's columns
+        /// (`pos_rmse_x`, `att_rmse_phi`, `peak_rotor_speed`, `saturation_time`,
+        /// `max_tilt`, ...), `energy`, `diverged`; e.g. `pos_rmse_x + pos_rmse_y`.
+        #[arg(long, value_name = "EXPR", required_unless_present = "resume")]
+        objective: Option<String>,
+        /// How the seeds' scores combine [default: mean].
+        #[arg(long, value_enum)]
+        aggregate: Option<tune::objective::Aggregate>,
+        /// Runs per candidate, each with its own seed [default: 1].
+        #[arg(long, value_name = "N")]
+        seeds: Option<u64>,
+        /// Candidates to evaluate, the diagram's own values included; spent in whole
+        /// generations.
+        #[arg(long, value_name = "EVALS", required_unless_present = "resume")]
+        budget: Option<u64>,
+        /// Runs at once (default: one per core); never changes the result.
+        #[arg(long, short, value_name = "J")]
+        jobs: Option<usize>,
+        /// Seed of the optimiser's random numbers [default: 0].
+        #[arg(long, value_name = "S")]
+        rng_seed: Option<u64>,
+        /// Score of a diverged or failed run [default: 1e6].
+        #[arg(long, value_name = "P")]
+        penalty: Option<f64>,
+        /// Candidates per generation [default: 4 + 3 ln(parameters)].
+        #[arg(long, value_name = "L")]
+        population: Option<usize>,
+        /// Output folder [default: tune].
+        #[arg(long, short, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Continue the tuning in DIR (its settings are in DIR/tune.yaml; `--budget`
+        /// may raise its budget).
+        #[arg(long, value_name = "DIR")]
+        resume: Option<PathBuf>,
+        /// Fixed overrides of every run, as for `run`.
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+        /// Fixed overrides from a YAML file, as for `run`.
+        #[arg(long, value_name = "FILE.yaml")]
+        set_file: Option<PathBuf>,
+        /// Stop time of every run in seconds (same as `--set sim.stop=S`).
+        #[arg(long, value_name = "S")]
+        stop: Option<f64>,
+        /// Print nothing but errors.
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Run YAML test cases: a diagram plus `expect` assertions on its signals.
     Test {
@@ -241,11 +317,15 @@ pub fn main_with_registry(registry: Registry) -> ExitCode {
         Command::Run {
             file,
             set,
+            set_file,
             stop,
             out,
             quiet,
             interpreted,
-        } => cmd_run::run(&file, set, stop, out.as_deref(), quiet, interpreted),
+        } => match with_set_file(set_file.as_deref(), set) {
+            Ok(set) => cmd_run::run(&file, set, stop, out.as_deref(), quiet, interpreted),
+            Err(code) => code,
+        },
         Command::Inspect { file } => cmd_inspect::inspect(&file),
         Command::Export { file, csv } => cmd_export::export(&file, &csv),
         Command::Rerun { file, out } => cmd_rerun::rerun(&file, out.as_deref()),
@@ -262,6 +342,7 @@ pub fn main_with_registry(registry: Registry) -> ExitCode {
         Command::Sweep {
             file,
             set,
+            set_file,
             stop,
             seeds,
             jobs,
@@ -274,6 +355,7 @@ pub fn main_with_registry(registry: Registry) -> ExitCode {
         } => cmd_sweep::sweep(cmd_sweep::Args {
             file,
             set,
+            set_file,
             stop,
             seeds,
             jobs,
@@ -284,8 +366,57 @@ pub fn main_with_registry(registry: Registry) -> ExitCode {
             quiet,
             interpreted,
         }),
+        Command::Tune {
+            file,
+            param,
+            objective,
+            aggregate,
+            seeds,
+            budget,
+            jobs,
+            rng_seed,
+            penalty,
+            population,
+            out,
+            resume,
+            set,
+            set_file,
+            stop,
+            quiet,
+        } => cmd_tune::tune(tune::setup::Args {
+            file,
+            params: param,
+            objective,
+            aggregate,
+            seeds,
+            budget,
+            jobs,
+            rng_seed,
+            penalty,
+            population,
+            out,
+            resume,
+            set,
+            set_file,
+            stop,
+            quiet,
+        }),
     };
     ExitCode::from(code)
+}
+
+/// `--set-file` entries then `--set`s (see [`set_file`]); the error printed.
+fn with_set_file(file: Option<&std::path::Path>, set: Vec<String>) -> Result<Vec<String>, u8> {
+    let Some(f) = file else {
+        return Ok(set);
+    };
+    match set_file::read(f) {
+        Ok(entries) => Ok(set_file::merge(&entries, &set)),
+        Err(e) => {
+            eprintln!("error: {e}");
+            Err(DIAGRAM_ERROR)
+        }
+    }
 }
 
 /// Exit code: success.

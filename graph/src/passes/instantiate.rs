@@ -50,6 +50,9 @@ pub struct SubInst {
     pub inports: Vec<PortDecl>,
     /// Declared outports.
     pub outports: Vec<PortDecl>,
+    /// The declared parameters as this instance resolved them (set by the instance,
+    /// `--set` or defaulted), in declaration order.
+    pub params: Vec<(String, Value)>,
 }
 
 /// A wire as written, in the scope of the file that holds it.
@@ -690,6 +693,10 @@ impl Walker<'_> {
             inner,
             inports: sub.inports.clone(),
             outports: sub.outports.clone(),
+            params: vars
+                .iter()
+                .map(|v| (v.name.clone(), v.value.clone()))
+                .collect(),
         });
         stack.push(canon);
         self.expand(&sub, &format!("{path}."), &vars, stack);

@@ -68,6 +68,9 @@ pub struct SubsystemInfo {
     pub path: String,
     /// The subsystem file as displayed.
     pub file: String,
+    /// Its declared parameters as this instance resolved them (after `--set`, every
+    /// default filled in), in declaration order: what `--set path.param=...` changes.
+    pub params: Vec<(String, serde_yaml::Value)>,
 }
 
 /// The resolved `log.pose`: signal-buffer indices of the position and attitude.
@@ -379,6 +382,7 @@ pub fn plan(
         .map(|s| SubsystemInfo {
             path: s.path.clone(),
             file: sources.get(s.inner).display.clone(),
+            params: s.params.clone(),
         })
         .collect();
     Ok(Plan {

@@ -32,10 +32,12 @@ enum Getter {
     PeakRotorSpeed,
     SaturationTime,
     MaxTilt,
+    Energy,
 }
 
 impl Column {
-    fn value(&self, m: &Metrics) -> Option<f64> {
+    /// The column's value in `m`, `None` when the run has none.
+    pub fn value(&self, m: &Metrics) -> Option<f64> {
         let after = |a: &Option<crate::report::metrics::AxisRmse>, i: usize| {
             a.as_ref().and_then(|a| a.after_ascent.get(i).copied())
         };
@@ -45,6 +47,7 @@ impl Column {
             Getter::PeakRotorSpeed => m.peak_rotor_speed,
             Getter::SaturationTime => m.saturation_time,
             Getter::MaxTilt => m.max_tilt,
+            Getter::Energy => m.energy,
         }
     }
 }
@@ -92,6 +95,24 @@ pub fn metric_columns(report: &ReportPlan) -> Vec<Column> {
         cols.push(Column {
             name: "max_tilt".into(),
             get: Getter::MaxTilt,
+        });
+    }
+    cols
+}
+
+/// The metrics `ferrolink tune` can optimise: the sweep's columns, then `energy` when
+/// the report has a `power` role. (`energy` is not a sweep column so that sweep tables,
+/// and the study CSVs made from them, keep their shape.)
+pub fn objective_columns(report: &ReportPlan) -> Vec<Column> {
+    let mut cols = metric_columns(report);
+    if report
+        .roles
+        .get(&Role::Power)
+        .is_some_and(|e| !e.is_empty())
+    {
+        cols.push(Column {
+            name: "energy".into(),
+            get: Getter::Energy,
         });
     }
     cols

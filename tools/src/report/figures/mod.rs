@@ -9,6 +9,7 @@
 mod actuation;
 mod canvas;
 mod disturbance;
+pub mod lines;
 mod panel;
 mod phase;
 mod rmse;

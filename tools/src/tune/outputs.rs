@@ -1,0 +1,158 @@
+//! The files of a finished (or interrupted) tuning besides `history.csv`:
+//! `best.yaml`, the best values as a `--set-file`, and `summary.md`, what was tuned,
+//! how, and what it gained. Neither holds a time, a job count or a folder name, so
+//! they are the same bytes for the same inputs wherever and however fast they ran.
+
+use super::history::{self, Evaluation};
+use super::param::Param;
+use super::settings::Settings;
+use crate::sweep::summary::{markdown_table, md_cell, sig4};
+
+/// Why the search ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stop {
+    /// Every generation the budget allows was evaluated.
+    Budget,
+    /// The distribution shrank below the rounding of the values.
+    Converged,
+    /// Ctrl-C: the generation under way was dropped.
+    Interrupted,
+}
+
+impl Stop {
+    fn text(self) -> &'static str {
+        match self {
+            Stop::Budget => "the budget is spent",
+            Stop::Converged => "converged (every parameter's spread below 1e-9 of its range)",
+            Stop::Interrupted => {
+                "interrupted (Ctrl-C); `ferrolink tune --resume DIR` continues to the result of an uninterrupted run"
+            }
+        }
+    }
+}
+
+/// `best.yaml`: the best candidate's values, one `name: value` a line.
+pub fn best_yaml(settings: &Settings, params: &[Param], evals: &[Evaluation]) -> String {
+    let Some(best) = history::best(evals) else {
+        return "# ferrolink tune: nothing was evaluated\n{}\n".into();
+    };
+    let start = evals.first().map_or(f64::NAN, |e| e.objective);
+    let mut out = format!(
+        "# The best of {} evaluations of\n#   {}\n# generation {}, candidate {}: objective {} ({} over {} runs; the diagram's own values: {}).\n# Apply: ferrolink run {} --set-file best.yaml\n",
+        evals.len(),
+        settings.command(),
+        best.generation,
+        best.candidate,
+        crate::sweep::summary::num(best.objective),
+        settings.aggregate.name(),
+        settings.seeds,
+        crate::sweep::summary::num(start),
+        crate::shell_word(&settings.file),
+    );
+    for (p, v) in params.iter().zip(&best.values) {
+        out.push_str(&format!("{}: {v}\n", p.name));
+    }
+    out
+}
+
+/// `summary.md`.
+pub fn summary_md(
+    settings: &Settings,
+    params: &[Param],
+    metrics: &[String],
+    evals: &[Evaluation],
+    lambda: usize,
+    stop: Stop,
+) -> String {
+    let mut out = format!("# Tuning\n\n`{}`\n\n", settings.command());
+    let generations = evals.last().map_or(0, |e| e.generation);
+    let failed: u64 = evals.iter().map(|e| e.failed_runs).sum();
+    out.push_str(&format!(
+        "- Stopped: {}.\n- {} evaluations: the diagram's own values, then {} generations of {} candidates (CMA-ES, random seed {}); {} runs ({} a candidate, each on its own seed), {} of them failed (diverged, stopped or refused).\n- Objective: `{}`, the {} over the seeds; a failed run scores {}.\n\n",
+        stop.text(),
+        evals.len(),
+        generations,
+        lambda,
+        settings.rng_seed,
+        evals.len() as u64 * settings.seeds,
+        settings.seeds,
+        failed,
+        settings.objective,
+        settings.aggregate.name(),
+        crate::sweep::summary::num(settings.penalty),
+    ));
+    let (Some(start), Some(best)) = (evals.first(), history::best(evals)) else {
+        out.push_str("Nothing was evaluated.\n");
+        return out;
+    };
+    if best.failed_runs > 0 {
+        out.push_str(
+            "**Every candidate had a failed run**: the best below is the least bad, not a working tuning.\n\n",
+        );
+    }
+    out.push_str(&format!(
+        "## Best: generation {}, candidate {}\n\n",
+        best.generation, best.candidate
+    ));
+    out.push_str(&markdown_table(
+        &["parameter", "range", "diagram", "best"].map(String::from),
+        params
+            .iter()
+            .zip(&start.values)
+            .zip(&best.values)
+            .map(|((p, a), b)| vec![md_cell(&p.name), p.range_text(), a.clone(), b.clone()]),
+    ));
+    out.push('\n');
+    let cell = |v: Option<f64>| v.map_or("-".to_string(), sig4);
+    let mut rows: Vec<Vec<String>> = metrics
+        .iter()
+        .enumerate()
+        .map(|(i, m)| vec![md_cell(m), cell(start.metrics[i]), cell(best.metrics[i])])
+        .collect();
+    rows.push(vec![
+        "failed runs".into(),
+        start.failed_runs.to_string(),
+        best.failed_runs.to_string(),
+    ]);
+    rows.push(vec![
+        "**objective**".into(),
+        sig4(start.objective),
+        sig4(best.objective),
+    ]);
+    out.push_str(&format!(
+        "Metrics, the {} over the seeds' runs that did not fail:\n\n",
+        settings.aggregate.name()
+    ));
+    out.push_str(&markdown_table(
+        &["metric", "diagram", "best"].map(String::from),
+        rows.into_iter(),
+    ));
+    out.push_str("\n## Generations\n\n");
+    let mut so_far = f64::INFINITY;
+    let gens = (0..=generations).map(|g| {
+        let mut v: Vec<&Evaluation> = evals.iter().filter(|e| e.generation == g).collect();
+        v.sort_by(|a, b| a.objective.total_cmp(&b.objective));
+        let failed = v.iter().filter(|e| e.failed_runs > 0).count();
+        so_far = so_far.min(v[0].objective);
+        vec![
+            g.to_string(),
+            sig4(v[0].objective),
+            sig4(v[(v.len() - 1) / 2].objective),
+            sig4(so_far),
+            format!("{failed} / {}", v.len()),
+        ]
+    });
+    out.push_str(&markdown_table(
+        &[
+            "generation",
+            "best",
+            "median",
+            "best so far",
+            "candidates with a failed run",
+        ]
+        .map(String::from),
+        gens.collect::<Vec<_>>().into_iter(),
+    ));
+    out.push_str("\nEvery evaluation: `history.csv`; the figure: `convergence.png`.\n");
+    out
+}

@@ -1,0 +1,302 @@
+//! From the command line to a tuning ready to run, every input checked before the first
+//! run: the parameters (known to the diagram, numeric, lo < hi, both bounds accepted by
+//! the diagram), the objective (only known metrics), the seeds, the budget, the output
+//! folder, and for `--resume` the stored settings and history.
+
+use std::path::{Path, PathBuf};
+
+use ferrolink_graph::Plan;
+
+use super::history::{self, Evaluation};
+use super::objective::{Aggregate, Objective};
+use super::param::{self, Param};
+use super::settings::{self, Settings, Stored};
+use crate::sweep::{fingerprint::fingerprint, seed};
+
+/// The command line of `tune`.
+pub struct Args {
+    /// The diagram (optional with `resume`).
+    pub file: Option<PathBuf>,
+    /// `--param NAME=lo:hi[:log]`.
+    pub params: Vec<String>,
+    /// `--objective EXPR`.
+    pub objective: Option<String>,
+    /// `--aggregate` (default mean).
+    pub aggregate: Option<Aggregate>,
+    /// `--seeds N` (default 1).
+    pub seeds: Option<u64>,
+    /// `--budget EVALS`.
+    pub budget: Option<u64>,
+    /// `--jobs J`.
+    pub jobs: Option<usize>,
+    /// `--rng-seed S` (default 0).
+    pub rng_seed: Option<u64>,
+    /// `--penalty P` (default [`DEFAULT_PENALTY`]).
+    pub penalty: Option<f64>,
+    /// `--population L`.
+    pub population: Option<usize>,
+    /// `--out DIR`.
+    pub out: Option<PathBuf>,
+    /// `--resume DIR`.
+    pub resume: Option<PathBuf>,
+    /// `--set NAME=VALUE`.
+    pub set: Vec<String>,
+    /// `--set-file FILE`.
+    pub set_file: Option<PathBuf>,
+    /// `--stop S`.
+    pub stop: Option<f64>,
+    /// `-q`.
+    pub quiet: bool,
+}
+
+/// The folder a tuning writes to when `--out` is not given.
+pub const DEFAULT_OUT: &str = "tune";
+
+/// The score of a failed run unless `--penalty` says otherwise: above any error in
+/// metres, radians or seconds a run that flies can have, so one failed seed ranks a
+/// candidate below every candidate whose runs all fly.
+pub const DEFAULT_PENALTY: f64 = 1e6;
+
+/// A checked tuning.
+pub struct Prepared {
+    /// Its settings.
+    pub settings: Settings,
+    /// The output folder.
+    pub out: PathBuf,
+    /// The parameters.
+    pub params: Vec<Param>,
+    /// The objective.
+    pub objective: Objective,
+    /// The start in the unit box.
+    pub start: Vec<f64>,
+    /// The training seeds.
+    pub seeds: Vec<u64>,
+    /// The history to replay (empty unless resuming).
+    pub replay: Vec<Evaluation>,
+    /// The history's header.
+    pub header: Vec<String>,
+    /// Warnings to print before starting.
+    pub notes: Vec<String>,
+}
+
+/// Checks everything. `Err(None)`: the compiler's diagnostics are already printed.
+pub fn prepare(args: &Args) -> Result<Prepared, Option<String>> {
+    let (settings, out, resuming) = match &args.resume {
+        Some(dir) => resumed_settings(args, dir).map_err(Some)?,
+        None => (
+            new_settings(args).map_err(Some)?,
+            args.out.clone().unwrap_or(DEFAULT_OUT.into()),
+            false,
+        ),
+    };
+    let file = Path::new(&settings.file);
+    let params = param::parse_all(&settings.params).map_err(Some)?;
+    if settings.seeds == 0 {
+        return Err(Some(
+            "`--seeds 0`: every candidate needs at least one run".into(),
+        ));
+    }
+    if settings.population.is_some_and(|p| p < 2) {
+        return Err(Some(
+            "`--population` must be at least 2 (CMA-ES ranks its candidates)".into(),
+        ));
+    }
+    let base = crate::compile(file, &settings.sets).map_err(|_| None)?;
+    let report = base.report.as_ref().ok_or_else(|| {
+        format!(
+            "{}: the diagram has no `report:` section; the objective is a formula over its metrics (see \"Report\" in diagrams/README.md)",
+            file.display()
+        )
+    });
+    let report = report.map_err(Some)?;
+    let objective = Objective::new(&settings.objective, report, settings.penalty).map_err(Some)?;
+    let mut notes = Vec::new();
+    let mut start = Vec::new();
+    for p in &params {
+        let v = match param::diagram_value(&base, &p.name) {
+            Ok(v) => v,
+            Err(e) => {
+                // The compiler's own message names the closest parameter or block.
+                compile_with(file, &settings.sets, &[format!("{}={}", p.name, p.lo)])?;
+                return Err(Some(format!("`--param {}`: {e}", p.name)));
+            }
+        };
+        let u = p.to_unit(v);
+        if !(0.0..=1.0).contains(&u) {
+            notes.push(format!(
+                "note: `{}` is {v} in the diagram, outside {}: the search starts at the nearest bound",
+                p.name,
+                p.range_text()
+            ));
+        }
+        start.push(u.clamp(0.0, 1.0));
+    }
+    // Both corners must compile, or half the search would be refused runs.
+    for (corner, u) in [("lo", 0.0), ("hi", 1.0)] {
+        let sets: Vec<String> = params
+            .iter()
+            .map(|p| format!("{}={}", p.name, p.value_text(u)))
+            .collect();
+        compile_with(file, &settings.sets, &sets).map_err(|e| {
+            e.or(Some(format!(
+                "the diagram refuses the parameters at their {corner} bounds (above); narrow the ranges"
+            )))
+        })?;
+    }
+    let lambda = super::search::optimiser_lambda(params.len(), settings.population);
+    if settings.budget < 1 + lambda as u64 {
+        return Err(Some(format!(
+            "`--budget {}` is less than the start point and one generation of {lambda} candidates: give at least {}",
+            settings.budget,
+            1 + lambda
+        )));
+    }
+    let seeds = (0..settings.seeds)
+        .map(|r| seed::derive(base.sim.seed, r))
+        .collect();
+    let header = history::header(
+        &params.iter().map(|p| p.name.clone()).collect::<Vec<_>>(),
+        &objective.metric_names(),
+    );
+    let stored = Stored {
+        tool: crate::tool_name(),
+        fingerprint: fingerprint(&base, &settings.sets, settings.seeds),
+        settings: settings.clone(),
+    };
+    let replay = if resuming {
+        let old = settings::read(&out).map_err(Some)?;
+        if old.fingerprint != stored.fingerprint {
+            return Err(Some(format!(
+                "{}: the diagram (or a file it reads) changed since this tuning began (fingerprint {} then, {} now); start a new tuning",
+                out.join(settings::FILE).display(),
+                old.fingerprint,
+                stored.fingerprint
+            )));
+        }
+        let path = out.join(super::HISTORY);
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| Some(format!("{}: cannot read it: {e}", path.display())))?;
+        history::parse(&text, &header, params.len())
+            .map_err(|e| Some(format!("{}: {e}", path.display())))?
+    } else {
+        if out.join(super::HISTORY).exists() {
+            return Err(Some(format!(
+                "{} already holds a tuning ({}): continue it with `--resume {}`, or choose another `--out`",
+                out.display(),
+                out.join(super::HISTORY).display(),
+                out.display()
+            )));
+        }
+        Vec::new()
+    };
+    std::fs::create_dir_all(&out)
+        .map_err(|e| Some(format!("{}: cannot create the folder: {e}", out.display())))?;
+    settings::write(&out, &stored).map_err(Some)?;
+    Ok(Prepared {
+        settings,
+        out,
+        params,
+        objective,
+        start,
+        seeds,
+        replay,
+        header,
+        notes,
+    })
+}
+
+/// Compiles `file` with `fixed` then `extra` overrides, the diagnostics printed.
+fn compile_with(file: &Path, fixed: &[String], extra: &[String]) -> Result<Plan, Option<String>> {
+    let mut sets = fixed.to_vec();
+    sets.extend(extra.iter().cloned());
+    crate::compile(file, &sets).map_err(|_| None)
+}
+
+/// The settings of a new tuning, from the command line.
+fn new_settings(args: &Args) -> Result<Settings, String> {
+    let Some(file) = &args.file else {
+        return Err("`ferrolink tune` needs a diagram FILE (or `--resume DIR`)".into());
+    };
+    let Some(objective) = &args.objective else {
+        return Err(
+            "`--objective EXPR` is missing: a formula over the report's metrics, e.g. `pos_rmse_x + pos_rmse_y + pos_rmse_z`"
+                .into(),
+        );
+    };
+    let Some(budget) = args.budget else {
+        return Err("`--budget EVALS` is missing: how many candidates to evaluate".into());
+    };
+    let mut sets = match &args.set_file {
+        Some(f) => crate::set_file::read(f)?,
+        None => Vec::new(),
+    };
+    sets = crate::set_file::merge(&sets, &args.set);
+    if let Some(s) = args.stop {
+        sets.push(format!("sim.stop={s}"));
+    }
+    Ok(Settings {
+        file: file.display().to_string(),
+        params: args.params.clone(),
+        objective: objective.clone(),
+        aggregate: args.aggregate.unwrap_or(Aggregate::Mean),
+        seeds: args.seeds.unwrap_or(1),
+        budget,
+        rng_seed: args.rng_seed.unwrap_or(0),
+        penalty: args.penalty.unwrap_or(DEFAULT_PENALTY),
+        population: args.population,
+        sets,
+    })
+}
+
+/// The settings of `--resume DIR`: those stored there; the command line's, when it
+/// gives a FILE, must agree with them (all but the budget, which may grow).
+fn resumed_settings(args: &Args, dir: &Path) -> Result<(Settings, PathBuf, bool), String> {
+    if let Some(out) = &args.out {
+        if out != dir {
+            return Err(format!(
+                "`--resume {}` continues in its own folder; `--out {}` names another",
+                dir.display(),
+                out.display()
+            ));
+        }
+    }
+    let stored = settings::read(dir)?.settings;
+    let mut settings = match &args.file {
+        Some(_) => {
+            let given = new_settings(args)?;
+            if let Some(field) = stored.difference(&given) {
+                return Err(format!(
+                    "`--resume {}`: its tuning was started with other {field} arguments:\n  {}\n  give the same, or only `--resume {}` (with `--budget` and `--jobs` if needed)",
+                    dir.display(),
+                    stored.command(),
+                    dir.display()
+                ));
+            }
+            given
+        }
+        None => {
+            if !args.params.is_empty()
+                || args.objective.is_some()
+                || !args.set.is_empty()
+                || args.set_file.is_some()
+                || args.stop.is_some()
+                || args.aggregate.is_some()
+                || args.seeds.is_some()
+                || args.rng_seed.is_some()
+                || args.penalty.is_some()
+                || args.population.is_some()
+            {
+                return Err(format!(
+                    "`--resume {}` without FILE takes its settings from {}; give FILE and all of them, or none",
+                    dir.display(),
+                    dir.join(settings::FILE).display()
+                ));
+            }
+            stored
+        }
+    };
+    if let Some(b) = args.budget {
+        settings.budget = b;
+    }
+    Ok((settings, dir.to_path_buf(), true))
+}
