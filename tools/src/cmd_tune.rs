@@ -112,6 +112,11 @@ pub fn tune(args: Args) -> u8 {
             p.out.display()
         );
     }
+    if history::best(&outcome.evals).is_some_and(|b| b.failed_runs > 0) {
+        eprintln!(
+            "warning: every candidate had a failed run; best.yaml holds the least bad, not a working tuning"
+        );
+    }
     if outcome.stop == Stop::Interrupted {
         eprintln!(
             "interrupted: {} evaluations kept in {}; `ferrolink tune --resume {}` continues",
