@@ -8,7 +8,7 @@
 //! the size. `MAX_BLOCKS=N` (default 100000) leaves out the larger sizes, for a quick
 //! run; `REPEAT=N` (default 3) sets the runs per measurement (the median is shown);
 //! `ONLY=compile` or `ONLY=run` runs one table; `SHAPE=chain|subsystems|fan-in` one
-//! shape of the compile table (for a profiler).
+//! shape of the compile table and `BLOCKS=N` one size of either (for a profiler).
 //!
 //! Times are the CPU time of the thread (Linux `/proc`), which a machine shared with
 //! other work disturbs less than wall time.
@@ -47,6 +47,16 @@ fn compile(dir: &Path, shape: Shape, n: usize, steps: u64) -> Plan {
     compile_file(&path, &[]).unwrap_or_else(|e| panic!("{e}"))
 }
 
+/// The sizes of `sizes` up to `max`, or only `BLOCKS` when it is set.
+fn sizes(sizes: &[usize], max: usize) -> Vec<usize> {
+    let only: usize = env("BLOCKS", 0);
+    sizes
+        .iter()
+        .copied()
+        .filter(|&n| n <= max && (only == 0 || n == only))
+        .collect()
+}
+
 fn compile_table(dir: &Path, max: usize, repeat: usize) {
     let only: Option<String> = std::env::var("SHAPE").ok();
     println!("| diagram | blocks | compile (s CPU) | µs per block |");
@@ -55,7 +65,7 @@ fn compile_table(dir: &Path, max: usize, repeat: usize) {
         if only.as_deref().is_some_and(|o| o != shape.name()) {
             continue;
         }
-        for n in COMPILE_SIZES.into_iter().filter(|&n| n <= max) {
+        for n in sizes(&COMPILE_SIZES, max) {
             let mut blocks = 0;
             let cpu: Vec<f64> = (0..repeat)
                 .map(|_| timed(|| blocks = compile(dir, shape, n, 10).blocks.len()).cpu)
@@ -75,7 +85,7 @@ fn run_table(dir: &Path, max: usize, repeat: usize) {
         "| chain blocks | steps (rk4) | Simulator::new (s CPU) | run (s CPU) | ns per block-step |"
     );
     println!("|---:|---:|---:|---:|---:|");
-    for n in RUN_SIZES.into_iter().filter(|&n| n <= max) {
+    for n in sizes(&RUN_SIZES, max) {
         let steps = (BLOCK_STEPS / n as u64).max(10);
         let plan = compile(dir, Shape::Chain, n, steps);
         let (mut new, mut run) = (Vec::new(), Vec::new());

@@ -10,6 +10,7 @@ mod fused_matches;
 mod fused_paper;
 mod invalid_cases;
 mod kernels;
+mod large;
 mod mcap_log;
 mod paper_loop;
 mod rewiring;

@@ -57,12 +57,17 @@ fn print_schedule(plan: &Plan) {
             pb.xd.len()
         );
     }
+    // Marked once, not a search of the schedule per block.
+    let mut scheduled = vec![false; plan.blocks.len()];
+    for &b in &plan.schedule {
+        scheduled[b] = true;
+    }
     let unscheduled: Vec<&str> = plan
         .blocks
         .iter()
-        .enumerate()
-        .filter(|(b, _)| !plan.schedule.contains(b))
-        .map(|(_, pb)| pb.path.as_str())
+        .zip(&scheduled)
+        .filter(|(_, &s)| !s)
+        .map(|(pb, _)| pb.path.as_str())
         .collect();
     if !unscheduled.is_empty() {
         println!(

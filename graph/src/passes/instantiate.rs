@@ -2,7 +2,9 @@
 //! overrides), expand subsystems into hierarchically named blocks, and build every block
 //! through the registry, which validates its typed parameters.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::rc::Rc;
 use std::sync::Arc;
 
 use serde_yaml::{Mapping, Value};
@@ -108,6 +110,12 @@ struct Walker<'o> {
     set_params: Vec<(String, String)>,
     /// Reads (and records) the data files blocks ask for.
     loader: Arc<FileLoader>,
+    /// The canonical path of each `file:` of an including file: one look-up on disk per
+    /// distinct path, not one per instance.
+    canonical: HashMap<(FileId, String), PathBuf>,
+    /// Each subsystem file parsed once, however many times it is instantiated (parsing
+    /// is a function of the text, which does not change during a compile).
+    parsed: HashMap<FileId, Result<Rc<Doc>, Diagnostics>>,
 }
 
 /// Runs the pass on the parsed diagram `doc`, building every block through a kind of
@@ -130,6 +138,8 @@ pub fn instantiate(
         wires: Vec::new(),
         set_params: Vec::new(),
         loader: Arc::new(FileLoader::new()),
+        canonical: HashMap::new(),
+        parsed: HashMap::new(),
     };
     let sim = w.apply_sim_overrides(
         doc.sim
@@ -280,17 +290,16 @@ impl Walker<'_> {
                 }
             }
         }
-        // A parameter may refer to earlier ones.
+        // A parameter may refer to earlier ones: the scope grows by one after each
+        // (rebuilding it for each would be quadratic in the parameters).
         let mut resolved: Vec<(String, Value)> = Vec::new();
+        let mut vars: Vec<Var> = Vec::new();
         for (name, v) in params {
-            let vars: Vec<Var> = resolved
-                .iter()
-                .map(|(n, v)| Var {
-                    name: n.clone(),
-                    value: v.clone(),
-                })
-                .collect();
             let v = self.substitute(&v, &vars, doc.file, &mut vec![key("params"), key(&name)]);
+            vars.push(Var {
+                name: name.clone(),
+                value: v.clone(),
+            });
             resolved.push((name, v));
         }
         resolved
@@ -587,7 +596,11 @@ impl Walker<'_> {
         let rel = entry.file.clone().unwrap_or_default();
         let including = self.sources.get(doc.file).path.clone();
         let full = including.parent().unwrap_or(Path::new(".")).join(&rel);
-        let canon = canonical(&full);
+        let canon = self
+            .canonical
+            .entry((doc.file, rel.clone()))
+            .or_insert_with(|| canonical(&full))
+            .clone();
         if let Some(pos) = stack.iter().position(|p| *p == canon) {
             let chain: Vec<String> = stack[pos..]
                 .iter()
@@ -627,9 +640,18 @@ impl Walker<'_> {
                 }
             },
         };
-        let sub = match parse::parse(&self.sources, inner, Role::Subsystem) {
+        let parsed = match self.parsed.get(&inner) {
+            Some(p) => p.clone(),
+            None => {
+                let p = parse::parse(&self.sources, inner, Role::Subsystem).map(Rc::new);
+                self.parsed.insert(inner, p.clone());
+                p
+            }
+        };
+        let sub = match parsed {
             Ok(d) => d,
             Err(ds) => {
+                // Reported at every instance, as when each instance parsed it.
                 self.errors.extend(ds.0);
                 return;
             }
@@ -697,22 +719,21 @@ impl Walker<'_> {
     }
 
     fn report_unused_overrides(&mut self) {
-        let paths: Vec<String> = self
-            .blocks
-            .iter()
-            .map(|b| b.path.clone())
-            .chain(self.subs.iter().map(|s| s.path.clone()))
-            .collect();
         for (i, o) in self.overrides.iter().enumerate() {
             if self.used[i] {
                 continue;
             }
             if let Target::Block { path, .. } = &o.target {
+                let paths = self
+                    .blocks
+                    .iter()
+                    .map(|b| b.path.as_str())
+                    .chain(self.subs.iter().map(|s| s.path.as_str()));
                 let d = Diagnostic::on_command_line(
                     &o.arg,
                     format!("the diagram has no block `{path}`"),
                 )
-                .suggest(path, paths.iter().map(String::as_str));
+                .suggest(path, paths);
                 self.errors.push(d);
             }
         }

@@ -6,10 +6,10 @@
 //! block whose output does not depend on that input now (an integrator, a unit delay, an
 //! observer `x̂ = z + L·y` with `z` a state) has no edge there, so it is no loop.
 
-use petgraph::algo::tarjan_scc;
+use petgraph::algo::kosaraju_scc;
 use petgraph::graph::{DiGraph, NodeIndex};
 use petgraph::visit::EdgeRef;
-use std::collections::{HashMap, VecDeque};
+use std::collections::{HashMap, HashSet, VecDeque};
 
 use crate::diag::{Diagnostic, Diagnostics};
 use crate::passes::parse::conn_diag;
@@ -40,12 +40,13 @@ pub fn check_loops(sources: &Sources, w: &Wired) -> Result<PortGraph, Diagnostic
     for (b, inst) in w.blocks.iter().enumerate() {
         let spec = inst.block.spec();
         for (i, elems) in w.drivers[b].iter().enumerate() {
-            let mut seen = Vec::new();
+            // Each source port once, in element order; a set, since a wide input may
+            // have thousands.
+            let mut seen = HashSet::new();
             for d in elems {
-                if seen.contains(&(d.block, d.port)) {
+                if !seen.insert((d.block, d.port)) {
                     continue;
                 }
-                seen.push((d.block, d.port));
                 for o in 0..spec.outputs().len() {
                     if spec.has_feedthrough(i, o) {
                         g.add_edge(
@@ -62,7 +63,11 @@ pub fn check_loops(sources: &Sources, w: &Wired) -> Result<PortGraph, Diagnostic
         }
     }
     let mut errors = Vec::new();
-    let mut sccs = tarjan_scc(&g);
+    // Kosaraju's algorithm is iterative: petgraph's Tarjan recurses once per node of a
+    // path, and a chain of 100 000 feedthrough blocks overflowed the stack. Which
+    // algorithm finds them does not show: components are sorted by their smallest node,
+    // and a cycle is searched from that node.
+    let mut sccs = kosaraju_scc(&g);
     sccs.sort_by_key(|c| c.iter().map(|n| g[*n]).min());
     for scc in sccs {
         let cyclic = scc.len() > 1 || g.edges(scc[0]).any(|e| e.target() == scc[0]);

@@ -5,6 +5,7 @@ pub mod loops;
 pub mod order;
 pub mod parse;
 pub mod plan;
+pub mod port_names;
 pub mod rates;
 pub mod report;
 pub mod wire;

@@ -3,6 +3,8 @@
 //! Every error of the file is collected (unknown keys, missing or mistyped fields, bad
 //! connection syntax, duplicate ids) before the pass fails, each located at its line.
 
+use std::collections::HashMap;
+
 use serde_yaml::{Mapping, Value};
 
 use ferrolink_blocks::params::PathSeg;
@@ -410,6 +412,9 @@ fn parse_blocks(cx: &mut Ctx, v: Option<&Value>, role: Role) -> Vec<BlockEntry> 
         }
     };
     let mut out: Vec<BlockEntry> = Vec::new();
+    // The entry index of each id's first definition: a search of `out` per entry would
+    // make a long `blocks` list quadratic.
+    let mut first_of: HashMap<String, usize> = HashMap::new();
     for (index, item) in seq.iter().enumerate() {
         let path = [key("blocks"), PathSeg::Index(index)];
         let Some(m) = item.as_mapping() else {
@@ -445,11 +450,11 @@ fn parse_blocks(cx: &mut Ctx, v: Option<&Value>, role: Role) -> Vec<BlockEntry> 
                 continue;
             }
         };
-        if let Some(first) = out.iter().find(|b| b.id == id) {
+        if let Some(&first) = first_of.get(&id) {
             let line = Diagnostic::at(
                 cx.sources,
                 cx.file,
-                &[key("blocks"), PathSeg::Index(first.index), key("id")],
+                &[key("blocks"), PathSeg::Index(first), key("id")],
                 false,
                 "",
             )
@@ -549,6 +554,7 @@ fn parse_blocks(cx: &mut Ctx, v: Option<&Value>, role: Role) -> Vec<BlockEntry> 
                 None
             }
         };
+        first_of.insert(id.clone(), index);
         out.push(BlockEntry {
             index,
             id,
@@ -897,5 +903,28 @@ mod tests {
         assert_eq!((e.0, e.1), (7, 2));
         assert!(parse_connection("a.y[3..1] -> b.u").is_err());
         assert!(parse_connection("a.y -> ").is_err());
+    }
+
+    #[test]
+    fn a_duplicate_names_the_first_definition_and_an_entry_without_kind_is_none() {
+        let text = "version: 1\nsim: { dt: 0.001, stop: 1 }\nblocks:\n  - id: c\n  \
+                    - { id: c, kind: constant }\n  - { id: c, kind: step }\n  \
+                    - { id: c, kind: step }\n";
+        let mut sources = Sources::new();
+        let file = sources.add(std::path::Path::new("d.yaml"), "d.yaml".into(), text.into());
+        let errors = parse(&sources, file, Role::Diagram).unwrap_err().0;
+        let got: Vec<(usize, &str, &[String])> = errors
+            .iter()
+            .map(|d| (d.pos.line, d.message.as_str(), d.notes.as_slice()))
+            .collect();
+        let first = ["note: `c` is first defined on line 5".to_string()];
+        assert_eq!(
+            got,
+            [
+                (4, "block `c` has no `kind`", &[][..]),
+                (6, "duplicate block id `c`", &first[..]),
+                (7, "duplicate block id `c`", &first[..]),
+            ]
+        );
     }
 }

@@ -1,6 +1,7 @@
 //! Pass 7, plan: the immutable result of compiling. Buffer offsets, state ranges,
 //! gather lists, the schedule, rates and the log plan, so the run loop does no look-ups.
 
+use std::collections::HashMap;
 use std::ops::Range;
 
 use ferrolink_blocks::params::PathSeg;
@@ -411,12 +412,18 @@ fn log_selection(
         SignalSelection::All => w.blocks.iter().map(|b| Some(all(b))).collect(),
         SignalSelection::List(names) => {
             let mut sel: Vec<Option<Vec<bool>>> = vec![None; w.blocks.len()];
+            // Block indices by path, built once for the whole list rather than a search
+            // per name (the first of equal paths, as a search finds; paths are unique).
+            let mut index: HashMap<&str, usize> = HashMap::with_capacity(w.blocks.len());
+            for (b, inst) in w.blocks.iter().enumerate() {
+                index.entry(inst.path.as_str()).or_insert(b);
+            }
             for (i, name) in names.iter().enumerate() {
-                let found = if let Some(b) = w.blocks.iter().position(|b| b.path == *name) {
+                let found = if let Some(&b) = index.get(name.as_str()) {
                     sel[b] = Some(all(&w.blocks[b]));
                     true
                 } else if let Some((bp, port)) = name.rsplit_once('.') {
-                    match w.blocks.iter().position(|b| b.path == bp) {
+                    match index.get(bp).copied() {
                         Some(b) => match w.blocks[b].block.spec().output_index(port) {
                             Some(p) => {
                                 let n = w.blocks[b].block.spec().outputs().len();

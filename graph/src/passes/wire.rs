@@ -6,7 +6,7 @@
 //! one input together, and a subsystem port is a pure alias: after this pass only
 //! block-to-block drivers remain.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use petgraph::stable_graph::{NodeIndex, StableDiGraph};
 
@@ -15,6 +15,7 @@ use ferrolink_blocks::params::PathSeg;
 use crate::diag::{one_of, Diagnostic, Diagnostics};
 use crate::passes::instantiate::{Inst, Instantiated, RawWire, SubInst};
 use crate::passes::parse::conn_diag;
+use crate::passes::port_names::PortNames;
 use crate::source::{FileId, Sources};
 use crate::spec::Endpoint;
 
@@ -163,14 +164,7 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
         .enumerate()
         .map(|(i, s)| (format!("{}.", s.path), i))
         .collect();
-    let scope_ids = |scope: &str| -> Vec<String> {
-        names
-            .keys()
-            .filter_map(|n| n.strip_prefix(scope))
-            .filter(|rest| !rest.contains('.'))
-            .map(str::to_string)
-            .collect()
-    };
+    let ports = PortNames::new(&blocks);
 
     let mut drivers_of: HashMap<Sink, Vec<(Src, WireOrigin)>> = HashMap::new();
     // Blocks a failed wire was meant to drive: the wire is reported, so their inputs are
@@ -187,10 +181,11 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
             subs: &subs,
             names: &names,
             sub_of_scope: &sub_of_scope,
+            ports: &ports,
             wire: w,
         };
-        let src = cx.resolve(&w.src, true, &scope_ids(&w.scope));
-        let dst = cx.resolve(&w.dst, false, &scope_ids(&w.scope));
+        let src = cx.resolve(&w.src, true);
+        let dst = cx.resolve(&w.dst, false);
         let (src, dst) = match (src, dst) {
             (Ok(s), Ok(d)) => (s, d),
             (s, d) => {
@@ -245,12 +240,22 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
     let mut twice: Vec<(&Sink, &Vec<(Src, WireOrigin)>)> =
         drivers_of.iter().filter(|(_, v)| v.len() > 1).collect();
     twice.sort_by_key(|(_, v)| (v[1].1.file, v[1].1.conn));
+    // The first wire written at each origin, looked up once rather than searched per
+    // error.
+    let mut wire_at: HashMap<WireOrigin, &RawWire> = HashMap::new();
+    if !twice.is_empty() {
+        for w in &wires {
+            wire_at
+                .entry(WireOrigin {
+                    file: w.file,
+                    conn: w.conn,
+                })
+                .or_insert(w);
+        }
+    }
     for (sink, v) in twice {
         let (first, second) = (v[0].1, v[1].1);
-        let w = wires
-            .iter()
-            .find(|w| w.file == second.file && w.conn == second.conn)
-            .expect("origin is a wire");
+        let w = wire_at[&second];
         let what = sink_name(sink, &blocks, &subs);
         if !reported.insert((what.clone(), second)) {
             continue;
@@ -406,12 +411,13 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
     let mut graph = StableDiGraph::new();
     let nodes: Vec<NodeIndex> = (0..blocks.len()).map(|i| graph.add_node(i)).collect();
     for (bi, ports) in drivers.iter().enumerate() {
-        let mut seen = Vec::new();
+        // One edge per (source port, input port), in the order the elements name them;
+        // a set, since a wide sum has thousands.
+        let mut seen = HashSet::new();
         for (pi, elems) in ports.iter().enumerate() {
             for d in elems {
                 let key = (d.block, d.port, pi);
-                if !seen.contains(&key) {
-                    seen.push(key);
+                if seen.insert(key) {
                     graph.add_edge(
                         nodes[d.block],
                         nodes[bi],
@@ -475,6 +481,7 @@ struct EndCx<'a> {
     subs: &'a [SubInst],
     names: &'a HashMap<&'a str, Node>,
     sub_of_scope: &'a HashMap<String, usize>,
+    ports: &'a PortNames<'a>,
     wire: &'a RawWire,
 }
 
@@ -490,10 +497,22 @@ impl EndCx<'_> {
         )
     }
 
-    fn resolve(&self, ep: &Endpoint, is_src: bool, ids: &[String]) -> Result<Resolved, Diagnostic> {
+    /// The ids of the blocks and subsystems in the wire's scope, for an unknown block's
+    /// message (built only then: it scans every name).
+    fn scope_ids(&self) -> Vec<String> {
+        let scope = self.wire.scope.as_str();
+        self.names
+            .keys()
+            .filter_map(|n| n.strip_prefix(scope))
+            .filter(|rest| !rest.contains('.'))
+            .map(str::to_string)
+            .collect()
+    }
+
+    fn resolve(&self, ep: &Endpoint, is_src: bool) -> Result<Resolved, Diagnostic> {
         let scope = &self.wire.scope;
         let side = if is_src { "source" } else { "destination" };
-        let (target, ports): (Target, Vec<(String, usize)>) = if !scope.is_empty()
+        let (target, width): (Target, usize) = if !scope.is_empty()
             && (ep.block == "in" || ep.block == "out")
         {
             let sub = self.sub_of_scope[scope];
@@ -514,10 +533,8 @@ impl EndCx<'_> {
                 return Err(self.err(ep, msg));
             }
             let decl = if inport { &s.inports } else { &s.outports };
-            let ports: Vec<(String, usize)> =
-                decl.iter().map(|p| (p.name.clone(), p.width)).collect();
             match decl.iter().position(|p| p.name == ep.port) {
-                Some(port) => (Target::Virt { sub, inport, port }, ports),
+                Some(port) => (Target::Virt { sub, inport, port }, decl[port].width),
                 None => {
                     let names: Vec<&str> = decl.iter().map(|p| p.name.as_str()).collect();
                     let what = if inport { "inport" } else { "outport" };
@@ -531,10 +548,10 @@ impl EndCx<'_> {
             let full = format!("{scope}{}", ep.block);
             match self.names.get(full.as_str()) {
                 None => {
+                    let mut ids = self.scope_ids();
                     let mut d = self
                         .err(ep, format!("unknown block `{}` in {side} `{ep}`", ep.block))
                         .suggest(&ep.block, ids.iter().map(String::as_str));
-                    let mut ids = ids.to_vec();
                     ids.sort();
                     d = d.note(format!("blocks here: {}", one_of(&ids)));
                     if !scope.is_empty() {
@@ -550,10 +567,8 @@ impl EndCx<'_> {
                     } else {
                         (spec.inputs(), spec.outputs())
                     };
-                    let ports: Vec<(String, usize)> =
-                        mine.iter().map(|p| (p.name.clone(), p.width)).collect();
-                    match mine.iter().position(|p| p.name == ep.port) {
-                        Some(port) => (Target::Port { block: *b, port }, ports),
+                    match self.ports.find(*b, is_src, mine, &ep.port) {
+                        Some(port) => (Target::Port { block: *b, port }, mine[port].width),
                         None => {
                             let names: Vec<&str> = mine.iter().map(|p| p.name.as_str()).collect();
                             let (dir, odir) = if is_src {
@@ -582,8 +597,6 @@ impl EndCx<'_> {
                 Some(Node::Sub(s)) => {
                     let sub = &self.subs[*s];
                     let decl = if is_src { &sub.outports } else { &sub.inports };
-                    let ports: Vec<(String, usize)> =
-                        decl.iter().map(|p| (p.name.clone(), p.width)).collect();
                     match decl.iter().position(|p| p.name == ep.port) {
                         Some(port) => (
                             Target::Virt {
@@ -591,7 +604,7 @@ impl EndCx<'_> {
                                 inport: !is_src,
                                 port,
                             },
-                            ports,
+                            decl[port].width,
                         ),
                         None => {
                             let names: Vec<&str> = decl.iter().map(|p| p.name.as_str()).collect();
@@ -608,10 +621,6 @@ impl EndCx<'_> {
                 }
             }
         };
-        let width = ports
-            .iter()
-            .find(|(n, _)| *n == ep.port)
-            .map_or(0, |(_, w)| *w);
         let (start, end) = match ep.sel {
             None => (0, width),
             Some(s) if s.end <= width => (s.start, s.end),

@@ -180,6 +180,12 @@ impl<'p> Exec<'p> {
                 stage.push(eval(b, push(&mut due.iter().copied().filter(fresh))));
             }
         }
+        // The last schedule position of each block, found once (not a search of the
+        // schedule per block).
+        let mut last_pos = vec![None; plan.blocks.len()];
+        for (pos, &b) in plan.schedule.iter().enumerate() {
+            last_pos[b] = Some(pos);
+        }
         let mut late = Vec::new();
         let mut updates = Vec::new();
         let mut discrete = Vec::new();
@@ -213,8 +219,7 @@ impl<'p> Exec<'p> {
             // stage reuses it where the state after the update is due.
             let combined =
                 first_fetch.is_some() && continuous(b) && pb.xd.is_empty() && rest.is_empty();
-            let last = plan.schedule.iter().rposition(|&s| s == b);
-            match last {
+            match last_pos[b] {
                 Some(pos) if combined => {
                     major[pos].derivatives = true;
                     let i = stage_index[pos].expect("a block with state is evaluated in stages");
@@ -315,8 +320,7 @@ fn held_in_stages(plan: &Plan, wired: &[Vec<Fetch>], owner: &[usize]) -> Vec<boo
         }
         let offs = spec.input_offsets();
         held[b] = wired[b].iter().all(|f| {
-            let local = f.dst as usize - pb.inputs.start;
-            let port = offs.iter().rposition(|&o| o <= local).unwrap_or(0);
+            let port = port_at(offs, f.dst as usize - pb.inputs.start);
             !spec.input_has_feedthrough(port) || held[owner[f.src as usize]]
         });
     }
@@ -344,8 +348,7 @@ fn needed_in_stages(plan: &Plan, wired: &[Vec<Fetch>], owner: &[usize]) -> Vec<b
             let spec = plan.blocks[d].block.spec();
             let offs = spec.input_offsets();
             for f in &wired[d] {
-                let local = f.dst as usize - plan.blocks[d].inputs.start;
-                let port = offs.iter().rposition(|&o| o <= local).unwrap_or(0);
+                let port = port_at(offs, f.dst as usize - plan.blocks[d].inputs.start);
                 if spec.input_has_feedthrough(port) {
                     work.push(owner[f.src as usize]);
                 }
@@ -353,6 +356,13 @@ fn needed_in_stages(plan: &Plan, wired: &[Vec<Fetch>], owner: &[usize]) -> Vec<b
         }
     }
     needed
+}
+
+/// The port an element at `local` of a block's inputs belongs to, by the ports'
+/// `offsets` (sorted, as a spec builds them): the last port starting at or before it,
+/// found by bisection since a wide `sum` has thousands of ports.
+fn port_at(offsets: &[usize], local: usize) -> usize {
+    offsets.partition_point(|&o| o <= local).saturating_sub(1)
 }
 
 /// For every block and input element, the schedule position at which it is fetched:
@@ -375,12 +385,6 @@ fn first_fetch_positions(plan: &Plan, wired: &[Vec<Fetch>]) -> Option<Vec<Vec<Op
         }
         n_ports += offs.len() - 1;
     }
-    // The input port of every element, per block.
-    let input_port = |b: usize, dst: usize| {
-        let offs = plan.blocks[b].block.spec().input_offsets();
-        let local = dst - plan.blocks[b].inputs.start;
-        offs.iter().rposition(|&o| o <= local).unwrap_or(0)
-    };
     let mut final_at: Vec<Option<usize>> = vec![None; n_ports];
     let mut at: Vec<Vec<Option<usize>>> = wired.iter().map(|w| vec![None; w.len()]).collect();
     for (pos, &b) in plan.schedule.iter().enumerate() {
@@ -393,15 +397,19 @@ fn first_fetch_positions(plan: &Plan, wired: &[Vec<Fetch>]) -> Option<Vec<Vec<Op
             }
         }
         let spec = plan.blocks[b].block.spec();
-        let n_in = spec.inputs().len();
+        let (offs, start) = (spec.input_offsets(), plan.blocks[b].inputs.start);
+        // Whether every wired element of each input port is final: an output is final
+        // once all the ports it feeds through from are, so each element is looked at
+        // once, not once per output (a wide demux has thousands).
+        let mut port_final = vec![true; spec.inputs().len()];
+        for f in &wired[b] {
+            let i = port_at(offs, f.dst as usize - start);
+            port_final[i] &= is_final(f, &final_at);
+        }
         let newly: Vec<usize> = (0..spec.outputs().len())
             .filter(|&o| final_at[port_base[b] + o].is_none())
             .filter(|&o| {
-                wired[b].iter().all(|f| {
-                    let i = input_port(b, f.dst as usize);
-                    debug_assert!(i < n_in);
-                    !spec.has_feedthrough(i, o) || is_final(f, &final_at)
-                })
+                (0..port_final.len()).all(|i| !spec.has_feedthrough(i, o) || port_final[i])
             })
             .collect();
         for o in newly {
@@ -538,5 +546,26 @@ connections:
         // ∫ 3·lag: the integral grows while lag > 0, and lag did move.
         assert!(lag.iter().any(|&(_, v)| v.abs() > 0.1));
         assert!(int.last().unwrap().1 != 0.0);
+    }
+
+    #[test]
+    fn the_port_of_an_element_is_the_last_port_starting_at_or_before_it() {
+        // The search it replaces, on offsets with empty ports among them.
+        let by_search =
+            |offs: &[usize], local: usize| offs.iter().rposition(|&o| o <= local).unwrap_or(0);
+        for offs in [
+            &[0, 1][..],
+            &[0, 3, 4, 4, 9],
+            &[0, 0, 2, 2, 2, 5],
+            &[0, 1, 2, 3],
+        ] {
+            for local in 0..*offs.last().unwrap() {
+                assert_eq!(
+                    port_at(offs, local),
+                    by_search(offs, local),
+                    "{offs:?} {local}"
+                );
+            }
+        }
     }
 }
