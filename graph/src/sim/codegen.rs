@@ -62,9 +62,9 @@ pub fn generate(plan: &Plan, name: &str, origin: &str) -> String {
     // knows they do not overlap, so a value a block writes to `s` is forwarded to the
     // blocks that read it, and the write to `current` does not force them to re-read.
     let _ = writeln!(o, "impl {name}<'_> {{");
-    pass(&mut o, plan, "major", &exec.major, Call::Major);
-    pass(&mut o, plan, "stage", &exec.stage, Call::Stage);
-    pass(&mut o, plan, "late", &exec.late, Call::Late);
+    pass(&mut o, plan, &exec, "major", &exec.major, Call::Major);
+    pass(&mut o, plan, &exec, "stage", &exec.stage, Call::Stage);
+    pass(&mut o, plan, &exec, "late", &exec.late, Call::Late);
     o.push_str("}\n");
     o
 }
@@ -185,7 +185,7 @@ fn input_sources(plan: &Plan, b: usize) -> Vec<Option<usize>> {
     src
 }
 
-fn pass(o: &mut String, plan: &Plan, method: &str, list: &[Eval], call: Call) {
+fn pass(o: &mut String, plan: &Plan, exec: &Exec, method: &str, list: &[Eval], call: Call) {
     let _ = writeln!(
         o,
         "    #[allow(unused_variables, clippy::too_many_arguments)]\n    \
@@ -245,7 +245,7 @@ fn pass(o: &mut String, plan: &Plan, method: &str, list: &[Eval], call: Call) {
         let _ = writeln!(
             o,
             "{indent}let ui = Inputs::new(&ui, &{:?});",
-            ev.in_offsets
+            exec.offsets(ev.in_offsets)
         );
         // Outputs and derivative go through local arrays, starting from the buffers'
         // values (a block need not write every element) and written back after the call.
@@ -270,7 +270,7 @@ fn pass(o: &mut String, plan: &Plan, method: &str, list: &[Eval], call: Call) {
             let _ = writeln!(
                 o,
                 "{indent}let mut y = Outputs::new(&mut o{c}, &{:?});",
-                ev.out_offsets
+                exec.offsets(ev.out_offsets)
             );
             if ev.derivatives {
                 let _ = writeln!(

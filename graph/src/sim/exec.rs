@@ -20,6 +20,7 @@ use std::ops::Range;
 
 use ferrolink_blocks::Block;
 
+use super::offsets::Offsets;
 use crate::passes::plan::Plan;
 use crate::passes::rates::Rate;
 
@@ -40,7 +41,7 @@ pub(crate) struct Span {
 }
 
 impl Span {
-    fn of(r: &Range<usize>) -> Span {
+    pub(super) fn of(r: &Range<usize>) -> Span {
         Span {
             start: to_u32(r.start),
             end: to_u32(r.end),
@@ -66,8 +67,9 @@ fn to_u32(i: usize) -> u32 {
 /// its fetches. The step walks arrays of these in order.
 pub(crate) struct Eval<'p> {
     pub block: &'p dyn Block,
-    pub in_offsets: &'p [usize],
-    pub out_offsets: &'p [usize],
+    /// The block's input and output port offsets, in [`Exec::offsets`].
+    pub in_offsets: Span,
+    pub out_offsets: Span,
     pub inputs: Span,
     pub outputs: Span,
     pub xc: Span,
@@ -101,6 +103,8 @@ pub(crate) struct Exec<'p> {
     /// major step, so the adaptive solver must stop at every one.
     pub every_step: bool,
     pub fetches: Vec<Fetch>,
+    /// Every distinct list of port offsets (see `offsets.rs`).
+    pub offsets: Vec<usize>,
 }
 
 impl<'p> Exec<'p> {
@@ -129,13 +133,14 @@ impl<'p> Exec<'p> {
                 end: to_u32(fetches.len()),
             }
         };
-        let eval = |b: usize, fetch: Span| {
+        let mut offsets = Offsets::default();
+        let mut eval = |b: usize, fetch: Span| {
             let pb = &plan.blocks[b];
             let spec = pb.block.spec();
             Eval {
                 block: pb.block.as_ref(),
-                in_offsets: spec.input_offsets(),
-                out_offsets: spec.output_offsets(),
+                in_offsets: offsets.intern(spec.input_offsets()),
+                out_offsets: offsets.intern(spec.output_offsets()),
                 inputs: Span::of(&pb.inputs),
                 outputs: Span::of(&pb.outputs),
                 xc: Span::of(&pb.xc),
@@ -236,9 +241,17 @@ impl<'p> Exec<'p> {
             discrete,
             every_step,
             fetches,
+            offsets: offsets.into_pool(),
         };
         exec.check(plan);
         exec
+    }
+
+    /// The offsets at `s` of [`Exec::offsets`] (an [`Eval`]'s `in_offsets` or
+    /// `out_offsets`).
+    #[inline(always)]
+    pub fn offsets(&self, s: Span) -> &[usize] {
+        &self.offsets[s.range()]
     }
 
     /// Every range within its buffer: the step then never indexes out of bounds.

@@ -97,7 +97,7 @@ impl Kernel for Interpreted<'_> {
                 hit,
                 key: ev.key,
             };
-            evaluate(&self.exec.fetches, ev, &cx, x, f, dx);
+            evaluate(&self.exec, ev, &cx, x, f, dx);
         }
     }
 
@@ -109,7 +109,7 @@ impl Kernel for Interpreted<'_> {
                 hit: 0,
                 key: ev.key,
             };
-            evaluate(&self.exec.fetches, ev, &cx, x, f, dx);
+            evaluate(&self.exec, ev, &cx, x, f, dx);
         }
     }
 
@@ -121,7 +121,10 @@ impl Kernel for Interpreted<'_> {
                 xc: &x[ev.xc.range()],
                 xd: &f.xd[ev.xd.range()],
             };
-            let u = Inputs::new(&f.inputs[ev.inputs.range()], ev.in_offsets);
+            let u = Inputs::new(
+                &f.inputs[ev.inputs.range()],
+                self.exec.offsets(ev.in_offsets),
+            );
             let cx = Context {
                 t,
                 step: k,
@@ -143,15 +146,18 @@ pub(super) fn fetch(list: &[Fetch], signals: &[f64], inputs: &mut [f64]) {
 
 /// One evaluation: its fetches, then the block's outputs (and derivative into `dx`).
 #[inline(always)]
-fn evaluate(fetches: &[Fetch], ev: &Eval, cx: &Context, xc: &[f64], f: &mut Frame, dx: &mut [f64]) {
-    fetch(&fetches[ev.fetch.range()], f.signals, f.inputs);
+fn evaluate(exec: &Exec, ev: &Eval, cx: &Context, xc: &[f64], f: &mut Frame, dx: &mut [f64]) {
+    fetch(&exec.fetches[ev.fetch.range()], f.signals, f.inputs);
     *f.current = ev.slot;
     let x = State {
         xc: &xc[ev.xc.range()],
         xd: &f.xd[ev.xd.range()],
     };
-    let u = Inputs::new(&f.inputs[ev.inputs.range()], ev.in_offsets);
-    let mut y = Outputs::new(&mut f.signals[ev.outputs.range()], ev.out_offsets);
+    let u = Inputs::new(&f.inputs[ev.inputs.range()], exec.offsets(ev.in_offsets));
+    let mut y = Outputs::new(
+        &mut f.signals[ev.outputs.range()],
+        exec.offsets(ev.out_offsets),
+    );
     if ev.derivatives {
         ev.block
             .outputs_and_derivatives(cx, &x, &u, &mut y, &mut dx[ev.xc.range()]);
@@ -262,7 +268,7 @@ pub fn layout_fingerprint(plan: &Plan) -> u64 {
                 h.word(r.start as u64);
                 h.word(r.end as u64);
             }
-            for offs in [ev.in_offsets, ev.out_offsets] {
+            for offs in [ev.in_offsets, ev.out_offsets].map(|s| exec.offsets(s)) {
                 h.word(offs.len() as u64);
                 offs.iter().for_each(|&o| h.word(o as u64));
             }

@@ -37,6 +37,7 @@
 pub mod codegen;
 mod exec;
 pub mod kernel;
+mod offsets;
 pub mod solver;
 
 use std::ops::Not;
@@ -388,7 +389,7 @@ impl<'p, K: Kernel> Simulator<'p, K> {
                 xc: &xc[up.xc.range()],
                 xd: &buf.xd[xd.clone()],
             };
-            let u = Inputs::new(&buf.inputs[up.inputs.range()], up.in_offsets);
+            let u = Inputs::new(&buf.inputs[up.inputs.range()], exec.offsets(up.in_offsets));
             let cx = Context {
                 t,
                 step: k,
