@@ -23,6 +23,7 @@ mod cmd_codegen;
 pub mod cmd_export;
 mod cmd_graph;
 mod cmd_inspect;
+mod cmd_linearize;
 mod cmd_report;
 mod cmd_rerun;
 mod cmd_run;
@@ -31,6 +32,7 @@ mod cmd_test;
 mod escape;
 mod graph_view;
 mod kernels;
+pub mod linearize;
 mod ondemand;
 mod progress;
 mod report;
@@ -215,6 +217,40 @@ enum Command {
         #[arg(long, conflicts_with_all = ["interpreted", "collect"])]
         compile: bool,
     },
+    /// Linearise a diagram about its state at time T of a run: A, B, C, D with named
+    /// states, inputs and outputs, the poles, and for one input and one output the
+    /// zeros, gains and (with `--bode`) frequency response and margins.
+    ///
+    /// Discrete blocks and discrete states (a delay's history) are held at their values
+    /// at T; sources are evaluated at T.
+    Linearize {
+        /// The diagram file.
+        file: PathBuf,
+        /// An injection added to a block input port: `block.port` or `block.port[i]`.
+        /// Repeatable.
+        #[arg(long = "input", value_name = "BLOCK.PORT")]
+        inputs: Vec<String>,
+        /// A signal: `block.port` or `block.port[i]`. Repeatable.
+        #[arg(long = "output", value_name = "BLOCK.PORT")]
+        outputs: Vec<String>,
+        /// Time of the operating point, s (the diagram runs to it first).
+        #[arg(long, value_name = "T", default_value_t = 0.0)]
+        at: f64,
+        /// Cut a wire (`dst.port`, or `src.port->dst.port`): its destination holds its
+        /// value at T. With no --input/--output, one opened wire is the channel, and
+        /// the loop transfer is L = -y/u. Repeatable.
+        #[arg(long, value_name = "WIRE")]
+        open: Vec<String>,
+        /// Write the model as YAML (JSON for a `.json` name).
+        #[arg(long, short, value_name = "FILE")]
+        out: Option<PathBuf>,
+        /// Write DIR/bode.png and DIR/margins.json (one input and one output).
+        #[arg(long, value_name = "DIR")]
+        bode: Option<PathBuf>,
+        /// Overrides, as for `run`.
+        #[arg(long = "set", value_name = "NAME=VALUE")]
+        set: Vec<String>,
+    },
     /// Run YAML test cases: a diagram plus `expect` assertions on its signals.
     Test {
         /// Test case files.
@@ -285,6 +321,27 @@ pub fn main_with_registry(registry: Registry) -> ExitCode {
         Command::Codegen { file, name, set } => cmd_codegen::codegen(&file, name.as_deref(), &set),
         Command::Blocks { kind } => cmd_blocks::blocks(kind.as_deref()),
         Command::Test { cases } => cmd_test::test(&cases),
+        Command::Linearize {
+            file,
+            inputs,
+            outputs,
+            at,
+            open,
+            out,
+            bode,
+            set,
+        } => cmd_linearize::linearize(cmd_linearize::Args {
+            file,
+            set,
+            request: linearize::Request {
+                inputs,
+                outputs,
+                open,
+            },
+            at,
+            out,
+            bode,
+        }),
         Command::Sweep {
             file,
             set,

@@ -12,14 +12,14 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{register_font, FontStyle, RGBAColor};
 
 /// The drawing area of one figure.
-pub(super) type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
+pub(crate) type Area<'a> = DrawingArea<BitMapBackend<'a>, Shift>;
 /// What drawing code returns; turned into a `String` naming the file by [`render`].
-pub(super) type DrawResult<T = ()> = Result<T, Box<dyn std::error::Error>>;
+pub(crate) type DrawResult<T = ()> = Result<T, Box<dyn std::error::Error>>;
 
 /// The run being reported.
-pub(super) const RUN: RGBColor = RGBColor(31, 119, 180);
+pub(crate) const RUN: RGBColor = RGBColor(31, 119, 180);
 /// The comparison run (`--vs`).
-pub(super) const VS: RGBColor = RGBColor(214, 39, 40);
+pub(crate) const VS: RGBColor = RGBColor(214, 39, 40);
 /// Desired signals (references).
 pub(super) const REFERENCE: RGBColor = RGBColor(0, 0, 0);
 /// The run's estimates (observers).
@@ -32,7 +32,7 @@ pub(super) const DISTURBANCE: RGBColor = RGBColor(150, 150, 150);
 pub(super) const SATURATION: RGBAColor = RGBAColor(255, 160, 0, 0.25);
 
 /// Font family every text of the figures uses (plotters' default family name).
-pub(super) const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 /// Figure title size (px).
 const TITLE_PX: f64 = 26.0;
 /// Legend text size (px).
@@ -45,7 +45,7 @@ static FONT_TTF: &[u8] = include_bytes!("font/DejaVuSans-subset.ttf");
 
 /// Registers the bundled font with plotters once, so text renders the same on any
 /// machine, without fontconfig or system fonts.
-pub(super) fn register_bundled_font() -> Result<(), String> {
+pub(crate) fn register_bundled_font() -> Result<(), String> {
     static DONE: OnceLock<Result<(), String>> = OnceLock::new();
     DONE.get_or_init(|| {
         // plotters asks for these families by name; all map to the one bundled face.
@@ -82,7 +82,7 @@ pub(super) enum Swatch {
 }
 
 /// Draws a figure of `size` pixels with `draw` and writes it to `dir/file` as PNG.
-pub(super) fn render(
+pub(crate) fn render(
     dir: &Path,
     file: &str,
     size: (u32, u32),

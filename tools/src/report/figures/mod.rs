@@ -7,7 +7,7 @@
 //! per figure.
 
 mod actuation;
-mod canvas;
+pub(crate) mod canvas;
 mod disturbance;
 mod panel;
 mod phase;

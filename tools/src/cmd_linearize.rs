@@ -1,0 +1,274 @@
+//! `ferrolink linearize FILE --input U... --output Y... [--at T] [--open WIRE...]
+//! [--out FILE] [--bode DIR]`: the linear model of a diagram about its state at time T
+//! of a run, its poles, a SISO channel's zeros, gains, Bode plot and margins.
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Complex, DMatrix};
+use serde::Serialize;
+
+use crate::linearize::analysis::{self, Margins, C64};
+use crate::linearize::{self, Linear, Request};
+use crate::report::format::num;
+
+/// The command's arguments.
+pub struct Args {
+    /// The diagram.
+    pub file: PathBuf,
+    /// `--set` overrides.
+    pub set: Vec<String>,
+    /// Channels.
+    pub request: Request,
+    /// Time of the operating point, s.
+    pub at: f64,
+    /// YAML (or JSON for a `.json` name) of the model.
+    pub out: Option<PathBuf>,
+    /// Folder for bode.png and margins.json.
+    pub bode: Option<PathBuf>,
+}
+
+/// The model as written by `--out`.
+#[derive(Serialize)]
+struct Model<'a> {
+    t: f64,
+    states: &'a [String],
+    inputs: &'a [String],
+    outputs: &'a [String],
+    #[serde(rename = "A")]
+    a: Vec<Vec<f64>>,
+    #[serde(rename = "B")]
+    b: Vec<Vec<f64>>,
+    #[serde(rename = "C")]
+    c: Vec<Vec<f64>>,
+    #[serde(rename = "D")]
+    d: Vec<Vec<f64>>,
+    poles: Vec<C64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    siso: Option<SisoOut>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    open_loop: Option<&'a str>,
+}
+
+#[derive(Serialize)]
+struct SisoOut {
+    zeros: Vec<C64>,
+    gain: f64,
+    dc_gain: Option<f64>,
+}
+
+fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    (0..m.nrows())
+        .map(|i| m.row(i).iter().copied().collect())
+        .collect()
+}
+
+/// Runs the command; exit 2 for a usage or diagram error, 1 when the run to the
+/// operating point fails.
+pub fn linearize(args: Args) -> u8 {
+    if !(args.at.is_finite() && args.at >= 0.0) {
+        eprintln!(
+            "error: --at {}: the time must be a finite number of seconds >= 0",
+            args.at
+        );
+        return crate::DIAGRAM_ERROR;
+    }
+    let mut set = args.set.clone();
+    set.push(format!("sim.stop={}", args.at));
+    let plan = match crate::compile(&args.file, &set) {
+        Ok(p) => p,
+        Err(c) => return c,
+    };
+    let op = match linearize::operating_point(&plan) {
+        Ok(op) => op,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return crate::SIM_FAILED;
+        }
+    };
+    let lin = match linearize::linearize(&plan, op, &args.request) {
+        Ok(l) => l,
+        Err(e) => {
+            for line in e.lines() {
+                eprintln!("error: {line}");
+            }
+            return crate::DIAGRAM_ERROR;
+        }
+    };
+    let poles = analysis::eigenvalues(&lin.a);
+    let siso = (lin.b.ncols() == 1 && lin.c.nrows() == 1)
+        .then(|| analysis::siso(&lin.a, &lin.b, &lin.c, lin.d[(0, 0)]));
+    print_model(&args.file, &lin, &poles, siso.as_ref());
+    if let Some(out) = &args.out {
+        let model = Model {
+            t: lin.t,
+            states: &lin.states,
+            inputs: &lin.inputs,
+            outputs: &lin.outputs,
+            a: rows(&lin.a),
+            b: rows(&lin.b),
+            c: rows(&lin.c),
+            d: rows(&lin.d),
+            poles: poles.iter().map(|&z| z.into()).collect(),
+            siso: siso.as_ref().map(|s| SisoOut {
+                zeros: s.zeros.iter().map(|&z| z.into()).collect(),
+                gain: s.gain,
+                dc_gain: s.dc_gain,
+            }),
+            open_loop: lin.loop_wire.as_deref(),
+        };
+        let text = if out.extension().is_some_and(|e| e == "json") {
+            serde_json::to_string_pretty(&model).map_err(|e| e.to_string())
+        } else {
+            serde_yaml::to_string(&model).map_err(|e| e.to_string())
+        };
+        if let Err(e) = text.and_then(|t| std::fs::write(out, t).map_err(|e| e.to_string())) {
+            eprintln!("error: --out {}: {e}", out.display());
+            return crate::DIAGRAM_ERROR;
+        }
+        println!("wrote {}", out.display());
+    }
+    if let Some(dir) = &args.bode {
+        let Some(s) = &siso else {
+            eprintln!(
+                "error: --bode needs one input and one output (a SISO channel); this model has {} and {}",
+                lin.inputs.len(),
+                lin.outputs.len()
+            );
+            return crate::DIAGRAM_ERROR;
+        };
+        if let Err(e) = write_bode(dir, &lin, s) {
+            eprintln!("error: --bode {}: {e}", dir.display());
+            return crate::DIAGRAM_ERROR;
+        }
+    }
+    crate::OK
+}
+
+/// The transfer the margins are computed on: the loop transfer `L = −y/u` for an
+/// opened wire, the channel itself otherwise.
+pub fn loop_transfer(lin: &Linear) -> impl Fn(f64) -> Option<Complex<f64>> + '_ {
+    let sign = if lin.loop_wire.is_some() { -1.0 } else { 1.0 };
+    move |w| {
+        analysis::response(&lin.a, &lin.b, &lin.c, lin.d[(0, 0)], Complex::new(0.0, w))
+            .map(|g| g * sign)
+    }
+}
+
+fn write_bode(dir: &Path, lin: &Linear, s: &analysis::Siso) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    let l = loop_transfer(lin);
+    let w = analysis::grid(&s.poles, &s.zeros);
+    let at_origin = |v: &[Complex<f64>]| v.iter().filter(|z| z.norm() < 1e-9).count() as i32;
+    let pts = analysis::bode(&l, &w, at_origin(&s.poles) - at_origin(&s.zeros));
+    let m = analysis::margins(&l, &w);
+    let what = match &lin.loop_wire {
+        Some(wire) => format!("loop transfer at {wire}"),
+        None => format!("{} -> {}", lin.inputs[0], lin.outputs[0]),
+    };
+    print_margins(&what, &m);
+    super::linearize::plot::bode_png(dir, &what, &pts, &m)?;
+    #[derive(Serialize)]
+    struct Out<'a> {
+        transfer: &'a str,
+        #[serde(flatten)]
+        margins: &'a Margins,
+    }
+    let json = serde_json::to_string_pretty(&Out {
+        transfer: &what,
+        margins: &m,
+    })
+    .map_err(|e| e.to_string())?;
+    std::fs::write(dir.join("margins.json"), json).map_err(|e| e.to_string())?;
+    println!(
+        "wrote {}/bode.png and {}/margins.json",
+        dir.display(),
+        dir.display()
+    );
+    Ok(())
+}
+
+fn print_margins(what: &str, m: &Margins) {
+    println!("margins of {what}:");
+    match (m.gain_margin_db, m.phase_crossover_w) {
+        (Some(g), Some(w)) => println!("  gain margin  {} dB at {} rad/s", num(g), num(w)),
+        _ => println!("  gain margin  infinite (no phase crossover in the band)"),
+    }
+    match (m.phase_margin_deg, m.gain_crossover_w) {
+        (Some(p), Some(w)) => println!("  phase margin {} deg at {} rad/s", num(p), num(w)),
+        _ => println!("  phase margin infinite (no gain crossover in the band)"),
+    }
+}
+
+fn print_matrix(name: &str, m: &DMatrix<f64>, rows: &[String], cols: &[String]) {
+    println!("{name} ({}x{}):", m.nrows(), m.ncols());
+    if m.nrows() == 0 || m.ncols() == 0 {
+        return;
+    }
+    let wr = rows.iter().map(String::len).max().unwrap_or(0);
+    let cell = |s: &str| format!("{s:>12}");
+    let head: String = cols.iter().map(|c| format!(" {}", cell(c))).collect();
+    println!("  {:wr$}{head}", "");
+    for (i, r) in rows.iter().enumerate() {
+        let line: String = m
+            .row(i)
+            .iter()
+            .map(|&v| format!(" {}", cell(&num(v))))
+            .collect();
+        println!("  {r:wr$}{line}");
+    }
+}
+
+fn complex(z: &Complex<f64>) -> String {
+    if z.im == 0.0 {
+        num(z.re)
+    } else {
+        format!(
+            "{} {} {}j",
+            num(z.re),
+            if z.im < 0.0 { "-" } else { "+" },
+            num(z.im.abs())
+        )
+    }
+}
+
+fn print_model(file: &Path, lin: &Linear, poles: &[Complex<f64>], siso: Option<&analysis::Siso>) {
+    println!(
+        "{}: linearised at t = {} s ({} states, {} inputs, {} outputs)",
+        file.display(),
+        lin.t,
+        lin.states.len(),
+        lin.inputs.len(),
+        lin.outputs.len()
+    );
+    if let Some(w) = &lin.loop_wire {
+        println!("  wire {w} opened: u is injected at its destination, y is its source; the loop transfer is L = -y/u");
+    }
+    print_matrix("A", &lin.a, &lin.states, &lin.states);
+    print_matrix("B", &lin.b, &lin.states, &lin.inputs);
+    print_matrix("C", &lin.c, &lin.outputs, &lin.states);
+    print_matrix("D", &lin.d, &lin.outputs, &lin.inputs);
+    let list = |v: &[Complex<f64>]| v.iter().map(complex).collect::<Vec<_>>().join(", ");
+    println!(
+        "poles: {}",
+        if poles.is_empty() {
+            "none".into()
+        } else {
+            list(poles)
+        }
+    );
+    if let Some(s) = siso {
+        println!(
+            "zeros: {}",
+            if s.zeros.is_empty() {
+                "none".into()
+            } else {
+                list(&s.zeros)
+            }
+        );
+        println!("gain (zero-pole-gain form): {}", num(s.gain));
+        match s.dc_gain {
+            Some(g) => println!("dc gain: {}", num(g)),
+            None => println!("dc gain: infinite (a pole at the origin)"),
+        }
+    }
+}

@@ -1,0 +1,284 @@
+//! What a linear model says: poles, a SISO channel's zeros and gains, its frequency
+//! response and stability margins.
+
+use nalgebra::{Complex, DMatrix};
+use serde::Serialize;
+
+/// A complex number as written to YAML and JSON.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct C64 {
+    /// Real part.
+    pub re: f64,
+    /// Imaginary part.
+    pub im: f64,
+}
+
+impl From<Complex<f64>> for C64 {
+    fn from(z: Complex<f64>) -> Self {
+        C64 { re: z.re, im: z.im }
+    }
+}
+
+/// The eigenvalues of `a`, sorted by real part then imaginary part.
+pub fn eigenvalues(a: &DMatrix<f64>) -> Vec<Complex<f64>> {
+    if a.nrows() == 0 {
+        return Vec::new();
+    }
+    let mut v: Vec<Complex<f64>> = a.clone().complex_eigenvalues().iter().copied().collect();
+    v.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
+    v
+}
+
+/// Coefficients of `Π (s − r)`, highest power first (real: the roots come in pairs).
+fn poly_from_roots(roots: &[Complex<f64>]) -> Vec<f64> {
+    let mut c = vec![Complex::new(1.0, 0.0)];
+    for &r in roots {
+        let mut next = vec![Complex::new(0.0, 0.0); c.len() + 1];
+        for (i, &ci) in c.iter().enumerate() {
+            next[i] += ci;
+            next[i + 1] -= ci * r;
+        }
+        c = next;
+    }
+    c.iter().map(|z| z.re).collect()
+}
+
+/// Roots of a polynomial (highest power first, leading coefficient non-zero), as the
+/// eigenvalues of its companion matrix.
+fn roots(c: &[f64]) -> Vec<Complex<f64>> {
+    let n = c.len().saturating_sub(1);
+    let mut m = DMatrix::zeros(n, n);
+    for j in 0..n {
+        m[(0, j)] = -c[j + 1] / c[0];
+        if j + 1 < n {
+            m[(j + 1, j)] = 1.0;
+        }
+    }
+    eigenvalues(&m)
+}
+
+/// The zeros, poles and gains of a SISO channel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Siso {
+    /// Transmission zeros (with the poles they may cancel: nothing is minimised).
+    pub zeros: Vec<Complex<f64>>,
+    /// Poles: the eigenvalues of A.
+    pub poles: Vec<Complex<f64>>,
+    /// `k` of `G(s) = k·Π(s − z)/Π(s − p)`.
+    pub gain: f64,
+    /// `G(0)`, when no pole is at the origin.
+    pub dc_gain: Option<f64>,
+}
+
+/// Zeros and gains of the SISO model `(a, b, c, d)`: the numerator of
+/// `G(s) = num(s)/det(sI − A)` is `det(sI − A + B·C) + (D − 1)·det(sI − A)` (since
+/// `det(sI − A + BC) = det(sI − A)·(1 + C(sI − A)⁻¹B)`); its leading coefficients below
+/// the rounding level of that difference are dropped before taking the roots.
+pub fn siso(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>, d: f64) -> Siso {
+    let poles = eigenvalues(a);
+    let pa = poly_from_roots(&poles);
+    let pbc = poly_from_roots(&eigenvalues(&(a - b * c)));
+    let num: Vec<f64> = pbc
+        .iter()
+        .zip(&pa)
+        .map(|(x, y)| x + (d - 1.0) * y)
+        .collect();
+    let scale: Vec<f64> = pbc
+        .iter()
+        .zip(&pa)
+        .map(|(x, y)| x.abs() + y.abs())
+        .collect();
+    let first = num
+        .iter()
+        .zip(&scale)
+        .position(|(v, s)| v.abs() > 1e-8 * s.max(f64::MIN_POSITIVE));
+    let (zeros, gain) = match first {
+        Some(i) => (roots(&num[i..]), num[i]),
+        None => (Vec::new(), 0.0),
+    };
+    let dc_gain = response(a, b, c, d, Complex::new(0.0, 0.0)).map(|g| g.re);
+    Siso {
+        zeros,
+        poles,
+        gain,
+        dc_gain,
+    }
+}
+
+/// `G(s) = C(sI − A)⁻¹B + D` of a SISO model, or `None` at a pole.
+pub fn response(
+    a: &DMatrix<f64>,
+    b: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    d: f64,
+    s: Complex<f64>,
+) -> Option<Complex<f64>> {
+    let n = a.nrows();
+    if n == 0 {
+        return Some(Complex::new(d, 0.0));
+    }
+    let m: DMatrix<Complex<f64>> = DMatrix::from_fn(n, n, |i, j| {
+        Complex::new(if i == j { 1.0 } else { 0.0 }, 0.0) * s - Complex::new(a[(i, j)], 0.0)
+    });
+    let bc: DMatrix<Complex<f64>> = b.map(|v| Complex::new(v, 0.0));
+    let x = m.lu().solve(&bc)?;
+    let g = (0..n).fold(Complex::new(d, 0.0), |acc, i| acc + x[(i, 0)] * c[(0, i)]);
+    g.is_finite().then_some(g)
+}
+
+/// One point of a frequency response.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct BodePoint {
+    /// Frequency, rad/s.
+    pub w: f64,
+    /// Magnitude, dB.
+    pub mag_db: f64,
+    /// Phase, degrees, unwrapped along the grid.
+    pub phase_deg: f64,
+}
+
+/// A gain crossover: |L| = 1.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct GainCrossover {
+    /// Frequency, rad/s.
+    pub w: f64,
+    /// Phase margin there: 180° + ∠L, wrapped to (−180°, 180°].
+    pub phase_margin_deg: f64,
+}
+
+/// A phase crossover: ∠L = −180° (mod 360°).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PhaseCrossover {
+    /// Frequency, rad/s.
+    pub w: f64,
+    /// Gain margin there: 1/|L|.
+    pub gain_margin: f64,
+    /// The same in dB.
+    pub gain_margin_db: f64,
+}
+
+/// Stability margins of a loop transfer L (negative feedback: the closed loop is
+/// L/(1 + L)).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Margins {
+    /// Every gain crossover in the searched band.
+    pub gain_crossovers: Vec<GainCrossover>,
+    /// Every phase crossover in the searched band.
+    pub phase_crossovers: Vec<PhaseCrossover>,
+    /// The smallest phase margin, deg.
+    pub phase_margin_deg: Option<f64>,
+    /// Its crossover frequency, rad/s.
+    pub gain_crossover_w: Option<f64>,
+    /// The gain margin closest to 0 dB (below 0 dB it is how much less gain the loop
+    /// tolerates, as for a conditionally stable loop), dB.
+    pub gain_margin_db: Option<f64>,
+    /// Its phase crossover frequency, rad/s.
+    pub phase_crossover_w: Option<f64>,
+}
+
+/// Log-spaced frequencies two decades beyond the non-zero poles and zeros (0.01 to 100
+/// rad/s if there are none), 100 per decade.
+pub fn grid(poles: &[Complex<f64>], zeros: &[Complex<f64>]) -> Vec<f64> {
+    let mags: Vec<f64> = poles
+        .iter()
+        .chain(zeros)
+        .map(|z| z.norm())
+        .filter(|&m| m > 1e-9)
+        .collect();
+    let lo = mags.iter().copied().fold(f64::INFINITY, f64::min).min(1.0) / 100.0;
+    let hi = mags.iter().copied().fold(0.0, f64::max).max(1.0) * 100.0;
+    let n = ((hi / lo).log10() * 100.0).ceil() as usize;
+    (0..=n)
+        .map(|i| lo * (hi / lo).powf(i as f64 / n as f64))
+        .collect()
+}
+
+/// The frequency response of `l` on `w`, phase unwrapped and started within 180° of
+/// `-90°·(poles − zeros at the origin) − 90°` (so 1/s³ starts at −270°, not +90°).
+pub fn bode(
+    l: &dyn Fn(f64) -> Option<Complex<f64>>,
+    w: &[f64],
+    origin_excess: i32,
+) -> Vec<BodePoint> {
+    let target = -90.0 * f64::from(origin_excess) - 90.0;
+    let mut out: Vec<BodePoint> = Vec::with_capacity(w.len());
+    for &wi in w {
+        let Some(g) = l(wi) else { continue };
+        let mut ph = g.arg().to_degrees();
+        match out.last() {
+            Some(prev) => ph += 360.0 * ((prev.phase_deg - ph) / 360.0).round(),
+            None => ph += 360.0 * ((target - ph) / 360.0).round(),
+        }
+        out.push(BodePoint {
+            w: wi,
+            mag_db: 20.0 * g.norm().log10(),
+            phase_deg: ph,
+        });
+    }
+    out
+}
+
+/// Bisection in log frequency for a sign change of `f` between `a` and `b`.
+fn bisect(f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
+    let fa0 = f(a);
+    for _ in 0..100 {
+        let m = (a * b).sqrt();
+        if (f(m) > 0.0) == (fa0 > 0.0) {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    (a * b).sqrt()
+}
+
+/// Gain and phase margins of the loop transfer `l` over the frequencies `w`: sign
+/// changes of `ln|L| ` and of `Im L` (with `Re L < 0`) on the grid, refined by bisection.
+pub fn margins(l: &dyn Fn(f64) -> Option<Complex<f64>>, w: &[f64]) -> Margins {
+    let lf = |x: f64| l(x).unwrap_or(Complex::new(f64::NAN, f64::NAN));
+    let logmag = |x: f64| lf(x).norm().ln();
+    let imag = |x: f64| lf(x).im;
+    let mut gc = Vec::new();
+    let mut pc = Vec::new();
+    for p in w.windows(2) {
+        let (a, b) = (p[0], p[1]);
+        let (ma, mb) = (logmag(a), logmag(b));
+        if ma.is_finite() && mb.is_finite() && (ma > 0.0) != (mb > 0.0) {
+            let wc = bisect(&logmag, a, b);
+            let pm = 180.0 + lf(wc).arg().to_degrees();
+            let pm = if pm > 180.0 { pm - 360.0 } else { pm };
+            gc.push(GainCrossover {
+                w: wc,
+                phase_margin_deg: pm,
+            });
+        }
+        let (ia, ib) = (imag(a), imag(b));
+        if ia.is_finite() && ib.is_finite() && ia != 0.0 && (ia > 0.0) != (ib > 0.0) {
+            let w180 = bisect(&imag, a, b);
+            let g = lf(w180);
+            // Im L also changes sign on the positive real axis, and across a pole.
+            if g.re < 0.0 && g.norm().is_finite() && g.im.abs() <= 1e-6 * g.norm() {
+                let gm = 1.0 / g.norm();
+                pc.push(PhaseCrossover {
+                    w: w180,
+                    gain_margin: gm,
+                    gain_margin_db: 20.0 * gm.log10(),
+                });
+            }
+        }
+    }
+    let pm = gc
+        .iter()
+        .min_by(|x, y| x.phase_margin_deg.total_cmp(&y.phase_margin_deg));
+    let gm = pc
+        .iter()
+        .min_by(|x, y| x.gain_margin_db.abs().total_cmp(&y.gain_margin_db.abs()));
+    Margins {
+        phase_margin_deg: pm.map(|g| g.phase_margin_deg),
+        gain_crossover_w: pm.map(|g| g.w),
+        gain_margin_db: gm.map(|g| g.gain_margin_db),
+        phase_crossover_w: gm.map(|g| g.w),
+        gain_crossovers: gc,
+        phase_crossovers: pc,
+    }
+}

@@ -1,0 +1,82 @@
+//! The Bode figure of `--bode DIR`: magnitude and phase against frequency, log scale,
+//! with the crossovers marked.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use super::analysis::{BodePoint, Margins};
+use crate::report::figures::canvas::{register_bundled_font, render, FONT, RUN, VS};
+
+/// A polyline as one series element (plotters' `LineSeries` is behind a feature the
+/// figures do without).
+fn line<I: IntoIterator<Item = (f64, f64)>, S: Into<ShapeStyle>>(
+    pts: I,
+    style: S,
+) -> std::iter::Once<PathElement<(f64, f64)>> {
+    std::iter::once(PathElement::new(pts.into_iter().collect::<Vec<_>>(), style))
+}
+
+/// Writes `dir/bode.png`.
+pub fn bode_png(dir: &Path, title: &str, pts: &[BodePoint], m: &Margins) -> Result<(), String> {
+    register_bundled_font()?;
+    if pts.len() < 2 {
+        return Err("no frequency response to draw (every frequency is a pole)".into());
+    }
+    let (w0, w1) = (pts[0].w, pts[pts.len() - 1].w);
+    let span = |f: fn(&BodePoint) -> f64| {
+        let lo = pts
+            .iter()
+            .map(f)
+            .filter(|v| v.is_finite())
+            .fold(f64::INFINITY, f64::min);
+        let hi = pts
+            .iter()
+            .map(f)
+            .filter(|v| v.is_finite())
+            .fold(f64::NEG_INFINITY, f64::max);
+        let pad = ((hi - lo) * 0.05).max(1.0);
+        (lo - pad)..(hi + pad)
+    };
+    let (mag, ph) = (span(|p| p.mag_db), span(|p| p.phase_deg));
+    render(dir, "bode.png", (900, 700), |root| {
+        let (top, bottom) = root.split_vertically(350);
+        let mut c = ChartBuilder::on(&top)
+            .caption(title, (FONT, 20))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(60)
+            .build_cartesian_2d((w0..w1).log_scale(), mag.clone())?;
+        c.configure_mesh().y_desc("magnitude (dB)").draw()?;
+        c.draw_series(line(
+            pts.iter().map(|p| (p.w, p.mag_db)),
+            RUN.stroke_width(2),
+        ))?;
+        c.draw_series(line([(w0, 0.0), (w1, 0.0)], BLACK.mix(0.4)))?;
+        for g in &m.gain_crossovers {
+            c.draw_series(line([(g.w, mag.start), (g.w, mag.end)], VS.mix(0.6)))?;
+        }
+        let mut c = ChartBuilder::on(&bottom)
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(60)
+            .build_cartesian_2d((w0..w1).log_scale(), ph.clone())?;
+        c.configure_mesh()
+            .x_desc("frequency (rad/s)")
+            .y_desc("phase (deg)")
+            .draw()?;
+        c.draw_series(line(
+            pts.iter().map(|p| (p.w, p.phase_deg)),
+            RUN.stroke_width(2),
+        ))?;
+        for k in [-540.0, -180.0, 180.0] {
+            if ph.contains(&k) {
+                c.draw_series(line([(w0, k), (w1, k)], BLACK.mix(0.4)))?;
+            }
+        }
+        for p in &m.phase_crossovers {
+            c.draw_series(line([(p.w, ph.start), (p.w, ph.end)], VS.mix(0.6)))?;
+        }
+        Ok(())
+    })
+}
