@@ -199,6 +199,17 @@ fn print_margins(what: &str, m: &Margins) {
     }
 }
 
+/// `v` for display: rounded to eight significant digits (the differences are good to about 1e-10), so that 0.99999999999 from the
+/// differences prints as 1.000, not 1.0000; 0 below `floor` (rounding noise).
+fn tidy(v: f64, floor: f64) -> String {
+    if v.abs() <= floor {
+        return "0".into();
+    }
+    let scale = 10f64.powi(7 - v.abs().log10().floor() as i32);
+    let r = (v * scale).round() / scale;
+    num(if r.is_finite() { r } else { v })
+}
+
 fn print_matrix(name: &str, m: &DMatrix<f64>, rows: &[String], cols: &[String]) {
     println!("{name} ({}x{}):", m.nrows(), m.ncols());
     if m.nrows() == 0 || m.ncols() == 0 {
@@ -208,26 +219,24 @@ fn print_matrix(name: &str, m: &DMatrix<f64>, rows: &[String], cols: &[String]) 
     let cell = |s: &str| format!("{s:>12}");
     let head: String = cols.iter().map(|c| format!(" {}", cell(c))).collect();
     println!("  {:wr$}{head}", "");
+    let floor = 1e-12 * m.abs().max();
     for (i, r) in rows.iter().enumerate() {
         let line: String = m
             .row(i)
             .iter()
-            .map(|&v| format!(" {}", cell(&num(v))))
+            .map(|&v| format!(" {}", cell(&tidy(v, floor))))
             .collect();
         println!("  {r:wr$}{line}");
     }
 }
 
 fn complex(z: &Complex<f64>) -> String {
-    if z.im == 0.0 {
-        num(z.re)
+    let floor = 1e-12 * z.norm();
+    if z.im.abs() <= floor {
+        tidy(z.re, floor)
     } else {
-        format!(
-            "{} {} {}j",
-            num(z.re),
-            if z.im < 0.0 { "-" } else { "+" },
-            num(z.im.abs())
-        )
+        let sign = if z.im < 0.0 { "-" } else { "+" };
+        format!("{} {sign} {}j", tidy(z.re, floor), tidy(z.im.abs(), floor))
     }
 }
 
@@ -265,9 +274,9 @@ fn print_model(file: &Path, lin: &Linear, poles: &[Complex<f64>], siso: Option<&
                 list(&s.zeros)
             }
         );
-        println!("gain (zero-pole-gain form): {}", num(s.gain));
+        println!("gain (zero-pole-gain form): {}", tidy(s.gain, 0.0));
         match s.dc_gain {
-            Some(g) => println!("dc gain: {}", num(g)),
+            Some(g) => println!("dc gain: {}", tidy(g, 0.0)),
             None => println!("dc gain: infinite (a pole at the origin)"),
         }
     }

@@ -456,3 +456,105 @@ fn resource_limits_exit_2_with_a_located_message() {
     assert_eq!(short.status.code(), Some(0), "{}", text(&short));
     assert!(!text(&short).contains("steps to run"), "{}", text(&short));
 }
+
+const LIN: &str = "tests/fixtures/linearize";
+
+#[test]
+fn linearize_prints_the_model_and_writes_it_as_json() {
+    let out = tmp("lin.json");
+    let o = ferrolink(&[
+        "linearize",
+        &format!("{LIN}/tf_loop.yaml"),
+        "--input",
+        "e.u1",
+        "--output",
+        "int.y",
+        "--at",
+        "0.2",
+        "--out",
+        &out,
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    let t = text(&o);
+    assert!(
+        t.contains("poles: -1.000, -0.5000 - 2.398j, -0.5000 + 2.398j"),
+        "{t}"
+    );
+    assert!(
+        t.contains("zeros: -3.000") && t.contains("dc gain: 1.000"),
+        "{t}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(v["states"], serde_json::json!(["g[0]", "g[1]", "int"]));
+    assert_eq!(v["A"].as_array().unwrap().len(), 3);
+    assert_eq!(v["poles"].as_array().unwrap().len(), 3);
+    assert!((v["siso"]["gain"].as_f64().unwrap() - 2.0).abs() < 1e-8);
+}
+
+#[test]
+fn linearize_bode_writes_the_figure_and_the_margins() {
+    let dir = tmp("lin-bode");
+    let o = ferrolink(&[
+        "linearize",
+        &format!("{LIN}/pid_double_integrator.yaml"),
+        "--open",
+        "pid.u->plant.u",
+        "--bode",
+        &dir,
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", text(&o));
+    assert!(
+        text(&o).contains("gain margin  -20.04 dB at 1.414 rad/s"),
+        "{}",
+        text(&o)
+    );
+    let png = std::fs::read(PathBuf::from(&dir).join("bode.png")).unwrap();
+    assert!(png.starts_with(b"\x89PNG"));
+    let m: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(PathBuf::from(&dir).join("margins.json")).unwrap(),
+    )
+    .unwrap();
+    assert!(
+        (m["phase_crossover_w"].as_f64().unwrap() - 1.41436).abs() < 1e-4,
+        "{m}"
+    );
+    assert_eq!(m["transfer"], "loop transfer at pid.u->plant.u");
+}
+
+#[test]
+fn linearize_errors_exit_2_with_the_argument_and_never_panic() {
+    let f = format!("{LIN}/tf_loop.yaml");
+    let cases: [(Vec<&str>, &str); 5] = [
+        (
+            vec!["--input", "e.u1", "--output", "int.yy"],
+            "did you mean `y`?",
+        ),
+        (
+            vec!["--input", "int.y", "--output", "int.y"],
+            "an input is an injection added to a block input port",
+        ),
+        (
+            vec!["--open", "k.y->e.u2"],
+            "there is no wire from `k.y` into `e.u2`",
+        ),
+        (
+            vec!["--input", "e.u1", "--output", "int.y", "--at=-1"],
+            "--at -1",
+        ),
+        (
+            vec![
+                "--input", "e.u1", "--input", "e.u2", "--output", "int.y", "--bode", "x",
+            ],
+            "--bode needs one input and one output",
+        ),
+    ];
+    for (args, want) in cases {
+        let mut a = vec!["linearize", f.as_str()];
+        a.extend(&args);
+        let o = ferrolink(&a);
+        let t = text(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {t}");
+        assert!(t.contains(want) && !t.contains("panicked"), "{args:?}: {t}");
+    }
+}

@@ -225,13 +225,16 @@ fn a_cut_wire_holds_its_value_and_breaks_the_loop() {
     assert!(s.dc_gain.is_none());
 }
 
+/// Inputs, outputs, opened wires, and a part of the expected message.
+type Case<'a> = (&'a [&'a str], &'a [&'a str], &'a [&'a str], &'a str);
+
 fn err(file: &str, inputs: &[&str], outputs: &[&str], open: &[&str]) -> String {
     lin(file, 0.0, inputs, outputs, open).expect_err("an error")
 }
 
 #[test]
 fn every_bad_name_is_an_error_naming_the_argument_with_a_suggestion() {
-    let cases: &[(&[&str], &[&str], &[&str], &str)] = &[
+    let cases: &[Case] = &[
         (&["e.u3"], &["int.y"], &[], "--input `e.u3`: block `e` has no input port `u3`; did you mean `u1`?"),
         (&["ee.u1"], &["int.y"], &[], "--input `ee.u1`: the diagram has no block `ee`; did you mean `e`?"),
         (&["int.y"], &["int.y"], &[], "`int.y` is an output: an input is an injection added to a block input port"),
