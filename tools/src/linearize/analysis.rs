@@ -19,12 +19,16 @@ impl From<Complex<f64>> for C64 {
     }
 }
 
-/// The eigenvalues of `a`, sorted by real part then imaginary part.
+/// The eigenvalues of `a`, sorted by real part then imaginary part; NaN when the QR
+/// iteration does not converge (nalgebra's `complex_eigenvalues` would iterate forever).
 pub fn eigenvalues(a: &DMatrix<f64>) -> Vec<Complex<f64>> {
     if a.nrows() == 0 {
         return Vec::new();
     }
-    let mut v: Vec<Complex<f64>> = a.clone().complex_eigenvalues().iter().copied().collect();
+    let Some(schur) = nalgebra::linalg::Schur::try_new(a.clone(), 1e-13, 10_000) else {
+        return vec![Complex::new(f64::NAN, f64::NAN); a.nrows()];
+    };
+    let mut v: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
     v.sort_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)));
     v
 }

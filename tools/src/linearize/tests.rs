@@ -258,3 +258,24 @@ fn every_bad_name_is_an_error_naming_the_argument_with_a_suggestion() {
         "{e}"
     );
 }
+
+/// nalgebra's `complex_eigenvalues` iterates without bound and never returned on this
+/// model (26 states, the attitude loop opened, at t = 5 s); the bounded Schur iteration
+/// does.
+#[test]
+fn the_poles_of_the_pid_baseline_with_its_attitude_loop_opened_are_found() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../diagrams/baseline_helix.yaml");
+    let set = ferrolink_graph::compile::parse_overrides(&["sim.stop=5".to_string()]).unwrap();
+    let p = ferrolink_graph::compile_file(&path, &set).unwrap_or_else(|e| panic!("{e}"));
+    let op = operating_point(&p).unwrap();
+    let req = Request {
+        open: strs(&["tau.y->u_all.u2"]),
+        ..Request::default()
+    };
+    let l = linearize(&p, op, &req).unwrap();
+    assert_eq!(l.inputs.len(), 3);
+    let poles = analysis::eigenvalues(&l.a);
+    assert_eq!(poles.len(), p.n_xc);
+    assert!(poles.iter().all(|z| z.is_finite()), "{poles:?}");
+}
