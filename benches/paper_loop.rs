@@ -1,15 +1,17 @@
 //! The paper loop at full length: `diagrams/paper_lissajous.yaml`, 180 s at dt = 1 ms
-//! with RK4 (180 000 steps, 61 blocks, 104 states), run by the framework without a log,
-//! with the diagram's default MCAP log (100 Hz) and with every signal at every step, and
-//! by the hand-fused loop of `tests/fused_paper.rs` (the same arithmetic as one function,
-//! checked bit-identical by `tests/fused_matches.rs`, and here again on the final plant
-//! state after the full flight).
+//! with RK4 (180 000 steps, 61 blocks, 104 states), run by the framework (interpreter
+//! and generated kernel) without a log, with the diagram's default MCAP log (100 Hz) and
+//! with every signal at every step, and by the hand-fused loop of `tests/fused_paper.rs`
+//! (the same arithmetic as one function, checked bit-identical by
+//! `tests/fused_matches.rs`, and here again on the final plant state after the full
+//! flight).
 //!
 //! `cargo bench --bench paper_loop` prints a Markdown table of medians, and each mode's
 //! fastest run. `REPEAT=N` (default 5) sets the runs per mode, `STOP=S` shortens the
-//! flight, `ONLY=name` (one of `none`, `generated`, `default`, `every`, `fused`) runs one
-//! mode once, for a profiler. `generated` is the framework on the kernel `ferrolink
-//! codegen` generates for the diagram (`tools/src/kernels/paper_lissajous.rs`).
+//! flight, `ONLY=name` (one of `none`, `default`, `every`, `generated`,
+//! `generated-default`, `generated-every`, `fused`) runs one mode once, for a profiler.
+//! `generated` is the framework on the kernel `ferrolink codegen` generates for the
+//! diagram (`tools/src/kernels/paper_lissajous.rs`).
 //!
 //! Besides wall time it reports CPU time per thread (Linux `/proc`): the simulation
 //! thread's, and the MCAP writer thread's. On a machine shared with other work, wall time
@@ -99,7 +101,7 @@ fn fused(stop: f64) -> (Times, Vec<f64>) {
 /// fused loop (`None`).
 type Mode = Option<(Log, bool)>;
 
-const MODES: [(&str, Mode); 6] = [
+const MODES: [(&str, Mode); 7] = [
     ("framework, no log (NullRecorder)", Some((Log::None, false))),
     (
         "framework, generated kernel, no log",
@@ -116,6 +118,10 @@ const MODES: [(&str, Mode); 6] = [
     (
         "framework, MCAP every signal every step",
         Some((Log::Everything, false)),
+    ),
+    (
+        "framework, generated kernel, MCAP every signal every step",
+        Some((Log::Everything, true)),
     ),
     ("hand-fused loop", None),
 ];
@@ -220,25 +226,30 @@ fn main() {
 
 /// One mode once, for `perf record`.
 fn run_only(only: &str, stop: f64) {
-    let log = match only {
-        "none" => Log::None,
-        "default" => Log::Default,
-        "every" => Log::Everything,
-        "generated" => {
-            let (t, _, _, _) = framework(&plan(stop, Log::None), Log::None, true);
-            println!("generated kernel: {:.3} s wall, {:.3} s CPU", t.wall, t.cpu);
-            return;
-        }
+    let (log, generated) = match only {
+        "none" => (Log::None, false),
+        "default" => (Log::Default, false),
+        "every" => (Log::Everything, false),
+        "generated" => (Log::None, true),
+        "generated-default" => (Log::Default, true),
+        "generated-every" => (Log::Everything, true),
         "fused" => {
             let (t, _) = fused(stop);
             println!("hand-fused: {:.3} s wall, {:.3} s CPU", t.wall, t.cpu);
             return;
         }
-        _ => panic!("ONLY must be none, generated, default, every or fused, got {only}"),
+        _ => panic!(
+            "ONLY must be none, default, every, generated, generated-default, \
+             generated-every or fused, got {only}"
+        ),
     };
-    let (t, n, _, _) = framework(&plan(stop, log), log, false);
+    let (t, n, bytes, _) = framework(&plan(stop, log), log, generated);
     println!(
-        "framework ({only}): {:.3} s wall, {:.3} s CPU, {:.3} s CPU in other threads, {n} messages",
-        t.wall, t.cpu, t.other
+        "framework ({only}): {:.3} s wall, {:.3} s CPU, {:.3} s CPU in other threads, \
+         {n} messages, {:.1} MB",
+        t.wall,
+        t.cpu,
+        t.other,
+        bytes as f64 / 1e6
     );
 }
