@@ -218,7 +218,7 @@ enum Member {
 
 impl Node {
     /// Adds block `b` under the member its path names (creating nested instances).
-    fn insert(&mut self, plan: &Plan, b: usize, rest: &str) {
+    fn insert(&mut self, b: usize, rest: &str) {
         match rest.split_once('.') {
             None => self.members.push((rest.to_string(), Member::Block(b))),
             Some((head, tail)) => {
@@ -227,13 +227,13 @@ impl Node {
                     .iter_mut()
                     .find(|(n, m)| n == head && matches!(m, Member::Instance(_)));
                 match found {
-                    Some((_, Member::Instance(node))) => node.insert(plan, b, tail),
+                    Some((_, Member::Instance(node))) => node.insert(b, tail),
                     _ => {
                         let mut node = Node {
                             path: format!("{}.{head}", self.path),
                             members: Vec::new(),
                         };
-                        node.insert(plan, b, tail);
+                        node.insert(b, tail);
                         self.members
                             .push((head.to_string(), Member::Instance(node)));
                     }
@@ -322,7 +322,7 @@ pub fn channel_plans(plan: &Plan) -> Vec<ChannelPlan> {
             .position(|e| matches!(e, Entry::Instance(n, _) if n.path == top));
         match at {
             Some(i) => match &mut entries[i] {
-                Entry::Instance(node, e) if *e == every => node.insert(plan, b, rest),
+                Entry::Instance(node, e) if *e == every => node.insert(b, rest),
                 // Another rate than its instance's: a channel of its own.
                 _ => entries.push(Entry::Block(b)),
             },
@@ -331,7 +331,7 @@ pub fn channel_plans(plan: &Plan) -> Vec<ChannelPlan> {
                     path: top.to_string(),
                     members: Vec::new(),
                 };
-                node.insert(plan, b, rest);
+                node.insert(b, rest);
                 entries.push(Entry::Instance(node, every));
             }
         }
