@@ -18,7 +18,9 @@
 //! - Long runs, one target at a time: `FUZZ_SECONDS=600 cargo test --release --test
 //!   integration fuzz::diagram_long -- --ignored --nocapture` prints cases/s and the
 //!   number of distinct outcomes; inputs that reached a new outcome go to
-//!   `target/fuzz-corpus/<target>/`, to select from for the corpus.
+//!   `target/fuzz-corpus/<target>/` (with `<target>.index`, their outcomes), to select
+//!   from for the corpus. Under `ulimit -v 8000000` a runaway allocation aborts cleanly
+//!   instead of pressing a shared machine.
 //! - `FUZZ_TARGET=diagram FUZZ_INPUT=file cargo test --test integration fuzz::replay --
 //!   --ignored --nocapture` replays one input (a failure, or the `*-inflight` file an
 //!   abort leaves behind).
