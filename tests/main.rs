@@ -8,6 +8,7 @@ mod flight;
 mod from_file;
 mod fused_matches;
 mod fused_paper;
+mod fuzz;
 mod invalid_cases;
 mod kernels;
 mod large;

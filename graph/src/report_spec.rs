@@ -285,9 +285,7 @@ pub fn parse_signal_path(text: &str) -> Result<SignalPath, String> {
                 .ok_or_else(|| {
                     format!("bad element selection in `{s}`: expected `[i]`, `[a..b]` or `[a..=b]`")
                 })?;
-            let sel = crate::passes::parse::parse_selection(inner).ok_or_else(|| {
-                format!("bad element selection `[{inner}]`: expected `[i]`, `[a..b]` (a < b) or `[a..=b]`")
-            })?;
+            let sel = crate::passes::parse::parse_selection(inner)?;
             (&s[..b], Some(sel))
         }
     };

@@ -18,6 +18,7 @@
 //! when a case does not compile or has a bad `expect` (its diagnostics go to stderr and
 //! the other cases still run). The final line counts assertions.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use ferrolink_graph::diag::{did_you_mean, one_of, Diagnostic, Diagnostics};
@@ -42,20 +43,28 @@ pub fn test(cases: &[PathBuf]) -> u8 {
     let mut tally = Tally::default();
     let mut code = crate::OK;
     for case in cases {
-        code = code.max(run_case(case, &mut tally));
+        let mut out = std::io::stdout().lock();
+        code = code.max(run_case(case, &mut tally, &mut out, &mut std::io::stderr()));
     }
     println!("{} passed, {} failed", tally.passed, tally.failed);
     code
 }
 
+/// Runs one YAML test case as `ferrolink test CASE` does, writing its report (the
+/// `PASS`/`FAIL` lines) to `out` and its diagnostics to `err`; returns the exit code.
+/// A write error is ignored, as the report is only for reading.
+pub fn run_test_case(path: &Path, out: &mut dyn Write, err: &mut dyn Write) -> u8 {
+    run_case(path, &mut Tally::default(), out, err)
+}
+
 /// Compiles, runs and checks one case; returns its exit code.
-fn run_case(path: &Path, tally: &mut Tally) -> u8 {
+fn run_case(path: &Path, tally: &mut Tally, out: &mut dyn Write, err: &mut dyn Write) -> u8 {
     let shown = path.display();
     let (plan, doc) = match crate::compiler().file_as(path, &[], Role::TestCase) {
         Ok(x) => x,
         Err(e) => {
-            println!("FAIL {shown}");
-            eprintln!("{e}");
+            let _ = writeln!(out, "FAIL {shown}");
+            let _ = writeln!(err, "{e}");
             return crate::DIAGRAM_ERROR;
         }
     };
@@ -80,8 +89,8 @@ fn run_case(path: &Path, tally: &mut Tally) -> u8 {
     let mut expectations = match expectations {
         Ok(e) => e,
         Err(problems) => {
-            println!("FAIL {shown}");
-            eprintln!("{}", diagnostics(&plan, doc.file, problems));
+            let _ = writeln!(out, "FAIL {shown}");
+            let _ = writeln!(err, "{}", diagnostics(&plan, doc.file, problems));
             return crate::DIAGRAM_ERROR;
         }
     };
@@ -101,10 +110,10 @@ fn run_case(path: &Path, tally: &mut Tally) -> u8 {
         Status::Cancelled => Some(format!("simulation cancelled at t = {} s", outcome.t)),
     };
     if let Some(why) = failure {
-        println!("FAIL {shown}");
-        println!("  error: {why}");
+        let _ = writeln!(out, "FAIL {shown}");
+        let _ = writeln!(out, "  error: {why}");
         for e in &expectations {
-            println!("  FAIL {}: not evaluated", label(e));
+            let _ = writeln!(out, "  FAIL {}: not evaluated", label(e));
         }
         tally.failed += expectations.len();
         return crate::SIM_FAILED;
@@ -129,15 +138,15 @@ fn run_case(path: &Path, tally: &mut Tally) -> u8 {
     tally.failed += failed;
     tally.passed += verdicts.len() - failed;
     if failed == 0 {
-        match description(&plan, doc.file) {
-            Some(d) => println!("PASS {shown} ({d})"),
-            None => println!("PASS {shown}"),
-        }
+        let _ = match description(&plan, doc.file) {
+            Some(d) => writeln!(out, "PASS {shown} ({d})"),
+            None => writeln!(out, "PASS {shown}"),
+        };
     } else {
-        println!("FAIL {shown}");
+        let _ = writeln!(out, "FAIL {shown}");
     }
     for v in &verdicts {
-        println!("  {} {}", if v.pass { "ok  " } else { "FAIL" }, v.text);
+        let _ = writeln!(out, "  {} {}", if v.pass { "ok  " } else { "FAIL" }, v.text);
     }
     if failed == 0 {
         crate::OK
@@ -260,6 +269,11 @@ mod tests {
     use super::*;
     use ferrolink_graph::compile::compile_file_as;
 
+    /// [`run_case`] with its report thrown away: the tests assert on the code and tally.
+    fn run_quietly(path: &Path, tally: &mut Tally) -> u8 {
+        run_case(path, tally, &mut std::io::sink(), &mut std::io::sink())
+    }
+
     /// The repository root.
     fn root() -> PathBuf {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -323,7 +337,7 @@ connections:
         );
         let p = temp_case("mixed.yaml", &text);
         let mut tally = Tally::default();
-        assert_eq!(run_case(&p, &mut tally), crate::SIM_FAILED);
+        assert_eq!(run_quietly(&p, &mut tally), crate::SIM_FAILED);
         assert_eq!(
             tally,
             Tally {
@@ -357,12 +371,12 @@ connections:
         for (i, text) in bad.iter().enumerate() {
             let p = temp_case(&format!("bad{i}.yaml"), text);
             let mut tally = Tally::default();
-            assert_eq!(run_case(&p, &mut tally), crate::DIAGRAM_ERROR, "{text}");
+            assert_eq!(run_quietly(&p, &mut tally), crate::DIAGRAM_ERROR, "{text}");
             assert_eq!(tally, Tally::default());
             assert_eq!(test(&[p, good.clone()]), crate::DIAGRAM_ERROR);
         }
         let mut tally = Tally::default();
-        assert_eq!(run_case(&good, &mut tally), crate::OK);
+        assert_eq!(run_quietly(&good, &mut tally), crate::OK);
         assert_eq!(
             tally,
             Tally {
@@ -436,7 +450,7 @@ expect:
 ";
         let p = temp_case("simfail.yaml", text);
         let mut tally = Tally::default();
-        assert_eq!(run_case(&p, &mut tally), crate::SIM_FAILED);
+        assert_eq!(run_quietly(&p, &mut tally), crate::SIM_FAILED);
         assert_eq!(
             tally,
             Tally {

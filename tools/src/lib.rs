@@ -49,6 +49,7 @@ use std::sync::RwLock;
 use clap::{Parser, Subcommand};
 use ferrolink_blocks::{KindInfo, Registry};
 
+pub use cmd_test::run_test_case;
 /// The graph crate, for the expansion of [`kernel!`] in a user's crate.
 #[doc(hidden)]
 pub use ferrolink_graph as __graph;

@@ -727,8 +727,8 @@ fn parse_endpoint(text: &str, from: usize, to: usize) -> Result<Endpoint, (usize
                 ));
             };
             match parse_selection(inner) {
-                Some(sel) => (&s[..b], Some(sel)),
-                None => return fail(format!("bad element selection `[{inner}]`: expected `[i]`, `[a..b]` (a < b) or `[a..=b]`")),
+                Ok(sel) => (&s[..b], Some(sel)),
+                Err(msg) => return fail(msg),
             }
         }
     };
@@ -749,22 +749,48 @@ fn parse_endpoint(text: &str, from: usize, to: usize) -> Result<Endpoint, (usize
     })
 }
 
-pub(crate) fn parse_selection(inner: &str) -> Option<Selection> {
-    let num = |s: &str| s.trim().parse::<usize>().ok();
+/// Parses the inside of an element selection, `i`, `a..b` (a < b) or `a..=b`; the error
+/// says what is wrong with it.
+pub(crate) fn parse_selection(inner: &str) -> Result<Selection, String> {
+    let bad = || {
+        format!("bad element selection `[{inner}]`: expected `[i]`, `[a..b]` (a < b) or `[a..=b]`")
+    };
+    let too_large = |n: &str| {
+        format!("element {n} in `[{inner}]` is too large: no port has that many elements")
+    };
+    let num = |s: &str| {
+        let s = s.trim();
+        s.parse::<usize>().map_err(|e| match e.kind() {
+            std::num::IntErrorKind::PosOverflow => too_large(s),
+            _ => bad(),
+        })
+    };
+    // One past the last element: the last may be `usize::MAX`, which has no successor
+    // (unchecked, `end` wrapped to 0 and passed every range check).
+    let past = |last: usize| {
+        last.checked_add(1)
+            .ok_or_else(|| too_large(&last.to_string()))
+    };
     if let Some((a, b)) = inner.split_once("..=") {
         let (a, b) = (num(a)?, num(b)?);
-        (a <= b).then_some(Selection {
+        if a > b {
+            return Err(bad());
+        }
+        Ok(Selection {
             start: a,
-            end: b + 1,
+            end: past(b)?,
         })
     } else if let Some((a, b)) = inner.split_once("..") {
         let (a, b) = (num(a)?, num(b)?);
-        (a < b).then_some(Selection { start: a, end: b })
+        if a >= b {
+            return Err(bad());
+        }
+        Ok(Selection { start: a, end: b })
     } else {
         let i = num(inner)?;
-        Some(Selection {
+        Ok(Selection {
             start: i,
-            end: i + 1,
+            end: past(i)?,
         })
     }
 }

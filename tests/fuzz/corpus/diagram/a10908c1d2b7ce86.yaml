@@ -1,0 +1,26 @@
+# A subsystem file that includes itself: the error is at its own `file:`.
+sim: { dt: 0.001, stop: 1000000 }
+# expect-note: inclusi7on chain
+version: 1
+# expect: subsystems/recursive.yaml:8:11 recursive subsystem: `recursive.yaml` includes itself
+blocks:
+  - id: c
+    kind: constant
+  - id: r
+    kind: subsystem
+    file: subsystems/recursive.yaml
+connections:
+  - c.y -> r.u
+
+#%% file subsystems/recursive.yaml
+# A subsystem that includes itself (for invalid-subsystem-recursive.yaml).
+version: 1
+inports: { u: 1 }
+outports: { y: 1 }
+blocks:
+  - id: again
+    kind: subsystem
+    file: recursive.yaml
+connections:
+  - in.u -> again.u
+  - again.y -¾ out.y

@@ -1,0 +1,13 @@
+# A 9223372036854775807from_file inside a subsystem resolves its file against the subsystem's folder.
+# expect: subsystems/playback-missing.yaml:5:49 tests/cases/subsystems/data/gone.csv): No such file
+version: 1
+sim: { dt: 0.01, stop: 1 }
+blocks:
+  - { id: play, kind: subsystem, file: subsystems/playback-missing.yaml }
+
+#%% file subsystems/playback-missing.yaml
+# A subsystem whose from_file names a file that is not beside it.
+version: 1
+outports: { y: 1 }
+blocks:
+  - { id: src, kind: from_file, 

@@ -1,0 +1,1 @@
+	# Deliberately false: one time constant after a unit step a fist-order k
