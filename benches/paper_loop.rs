@@ -1,9 +1,10 @@
 //! The paper loop at full length: `diagrams/paper_lissajous.yaml`, 180 s at dt = 1 ms
-//! with RK4 (180 000 steps, 61 blocks, 104 states), run by the framework without a log,
-//! with the diagram's default MCAP log (100 Hz) and with every signal at every step, and
-//! by the hand-fused loop of `tests/fused_paper.rs` (the same arithmetic as one function,
-//! checked bit-identical by `tests/fused_matches.rs`, and here again on the final plant
-//! state after the full flight).
+//! with RK4 (180 000 steps, 61 blocks, 104 states), run by the framework (interpreter
+//! and generated kernel) without a log, with the diagram's default MCAP log (100 Hz) and
+//! with every signal at every step, and by the hand-fused loop of `tests/fused_paper.rs`
+//! (the same arithmetic as one function, checked bit-identical by
+//! `tests/fused_matches.rs`, and here again on the final plant state after the full
+//! flight).
 //!
 //! The rewired loop `diagrams/paper_x_pid.yaml` (the x axis on a PID, a structure the
 //! tool ships no kernel for) runs too, on the interpreter and on its generated kernel
@@ -14,10 +15,10 @@
 //!
 //! `cargo bench --bench paper_loop` prints a Markdown table of medians, and each mode's
 //! fastest run. `REPEAT=N` (default 5) sets the runs per mode, `STOP=S` shortens the
-//! flight, `ONLY=name` (one of `none`, `generated`, `default`, `every`, `fused`,
-//! `x_pid`, `x_pid_generated`) runs one mode once, for a profiler. `generated` is the
-//! framework on the kernel `ferrolink codegen` generates for the diagram
-//! (`tools/src/kernels/paper_lissajous.rs`).
+//! flight, `ONLY=name` (one of `none`, `default`, `every`, `generated`,
+//! `generated-default`, `generated-every`, `x_pid`, `x_pid_generated`, `fused`) runs one
+//! mode once, for a profiler. `generated` is the framework on the kernel `ferrolink
+//! codegen` generates for the diagram (`tools/src/kernels/paper_lissajous.rs`).
 //!
 //! Besides wall time it reports CPU time per thread (Linux `/proc`): the simulation
 //! thread's, and the MCAP writer thread's. On a machine shared with other work, wall time
@@ -141,7 +142,7 @@ fn fused(stop: f64) -> (Times, Vec<f64>) {
 /// generated kernel; or the fused loop (`None`).
 type Mode = Option<(Diagram, Log, bool)>;
 
-const MODES: [(&str, Mode); 8] = [
+const MODES: [(&str, Mode); 9] = [
     (
         "framework, no log (NullRecorder)",
         Some((Diagram::Paper, Log::None, false)),
@@ -169,6 +170,10 @@ const MODES: [(&str, Mode); 8] = [
     (
         "rewired (x on a PID), its generated kernel (`run --compile`), no log",
         Some((Diagram::XPid, Log::None, true)),
+    ),
+    (
+        "framework, generated kernel, MCAP every signal every step",
+        Some((Diagram::Paper, Log::Everything, true)),
     ),
     ("hand-fused loop", None),
 ];
@@ -283,33 +288,32 @@ fn main() {
 
 /// One mode once, for `perf record`.
 fn run_only(only: &str, stop: f64) {
-    let log = match only {
-        "none" => Log::None,
-        "default" => Log::Default,
-        "every" => Log::Everything,
-        "generated" | "x_pid" | "x_pid_generated" => {
-            let diagram = if only == "generated" {
-                Diagram::Paper
-            } else {
-                Diagram::XPid
-            };
-            let p = plan(stop, diagram, Log::None);
-            let (t, _, _, _) = framework(&p, diagram, Log::None, only != "x_pid");
-            println!("{only}: {:.3} s wall, {:.3} s CPU", t.wall, t.cpu);
-            return;
-        }
+    let (diagram, log, generated) = match only {
+        "none" => (Diagram::Paper, Log::None, false),
+        "default" => (Diagram::Paper, Log::Default, false),
+        "every" => (Diagram::Paper, Log::Everything, false),
+        "generated" => (Diagram::Paper, Log::None, true),
+        "generated-default" => (Diagram::Paper, Log::Default, true),
+        "generated-every" => (Diagram::Paper, Log::Everything, true),
+        "x_pid" => (Diagram::XPid, Log::None, false),
+        "x_pid_generated" => (Diagram::XPid, Log::None, true),
         "fused" => {
             let (t, _) = fused(stop);
             println!("hand-fused: {:.3} s wall, {:.3} s CPU", t.wall, t.cpu);
             return;
         }
         _ => panic!(
-            "ONLY must be none, generated, default, every, fused, x_pid or x_pid_generated, got {only}"
+            "ONLY must be none, default, every, generated, generated-default, \
+             generated-every, x_pid, x_pid_generated or fused, got {only}"
         ),
     };
-    let (t, n, _, _) = framework(&plan(stop, Diagram::Paper, log), Diagram::Paper, log, false);
+    let (t, n, bytes, _) = framework(&plan(stop, diagram, log), diagram, log, generated);
     println!(
-        "framework ({only}): {:.3} s wall, {:.3} s CPU, {:.3} s CPU in other threads, {n} messages",
-        t.wall, t.cpu, t.other
+        "framework ({only}): {:.3} s wall, {:.3} s CPU, {:.3} s CPU in other threads, \
+         {n} messages, {:.1} MB",
+        t.wall,
+        t.cpu,
+        t.other,
+        bytes as f64 / 1e6
     );
 }

@@ -163,14 +163,14 @@ fn a_csv_plays_back_at_its_samples_between_them_and_after_them() {
     );
 }
 
-/// A diagram in `dir` that plays back `log` (in `dir`) channel `/lin` held and
-/// `/wind/g` interpolated.
+/// A diagram in `dir` that plays back `log` (in `dir`) channel `/lin` held and block
+/// `g` of instance `wind` (field `g.y` of channel `/wind`) interpolated.
 const REPLAY: &str = "version: 1
 sim: { dt: 0.01, stop: 1.3 }
 blocks:
   - { id: lin, kind: from_file, params: { file: first.mcap, channel: /lin, columns: [y], interpolate: hold } }
   - { id: b, kind: from_file, params: { file: first.mcap, channel: lin, columns: [y.b] } }
-  - { id: g, kind: from_file, params: { file: first.mcap, channel: wind/g, columns: [\"y\"] } }
+  - { id: g, kind: from_file, params: { file: first.mcap, channel: wind, columns: [\"g.y\"] } }
 ";
 
 #[test]
@@ -292,7 +292,7 @@ fn log_inputs_fail_at_the_parameter_that_names_the_missing_part() {
         (
             "{ file: first.mcap, channel: /lni }",
             "/lni",
-            "has no channel `/lni`; signal channels: `/lin`, `/held`, `/wind/src`, `/wind/g` or `/late`",
+            "has no channel `/lni`; signal channels: `/lin`, `/held`, `/wind` or `/late`",
             Some("did you mean `/lin`?"),
         ),
         (

@@ -45,6 +45,69 @@ fn logged() -> Plan {
     plan_file(&root().join("tests/fixtures/logged.yaml"), &[])
 }
 
+fn nested() -> Plan {
+    plan_file(&root().join("tests/fixtures/nested_log.yaml"), &[])
+}
+
+#[test]
+fn a_subsystem_instance_is_one_channel_with_its_blocks_nested() {
+    let p = nested();
+    let path = tmp("nested.mcap");
+    let (out, mem) = run_logged(&p, &path);
+    assert_eq!(out.status, Status::Completed);
+    let log = LogReader::open(&path).unwrap();
+    let channels = log.channels();
+    let topics: Vec<&str> = channels.iter().map(|c| c.topic.as_str()).collect();
+    assert_eq!(
+        topics,
+        ["/s", "/outer", "/outer/slow", "/twin", "/twin/slow"],
+        "a block at a rate of its own keeps a channel of its own"
+    );
+    let outer = &channels[1];
+    assert_eq!(
+        outer
+            .fields
+            .iter()
+            .map(|f| f.name.as_str())
+            .collect::<Vec<_>>(),
+        ["a.p.y", "a.i.y", "a.ki.y", "a.sum.y", "b.p.y", "b.i.y", "b.ki.y", "b.sum.y", "both.y"]
+    );
+    assert_eq!(outer.schema, "ferrolink/msg/PiPair");
+    assert_eq!(
+        channels[3].schema, outer.schema,
+        "equal instances share a type"
+    );
+    assert_eq!(outer.metadata["kind.a.sum"], "sum");
+    assert_eq!(channels[2].messages, 30 / 3 + 1);
+    let plans = channel_plans(&p);
+    let schema = &plans[1].schema_text;
+    assert!(
+        schema.starts_with("ferrolink/Pi a\nferrolink/Pi b\nferrolink/Sum both\n"),
+        "{schema}"
+    );
+    assert_eq!(schema.matches("MSG: ferrolink/Pi\n").count(), 1, "{schema}");
+    // The values of every channel are the simulation's.
+    for ch in plans {
+        let id = channels.iter().find(|c| c.topic == ch.topic).unwrap().id;
+        let got = log.values(id).unwrap();
+        let want: Vec<(u64, Vec<f64>)> = mem
+            .steps
+            .iter()
+            .enumerate()
+            .filter(|(_, k)| *k % ch.every == 0)
+            .map(|(i, &k)| {
+                let row = mem.row(i);
+                let v = ch
+                    .fields
+                    .iter()
+                    .flat_map(|f| row[f.signals.clone()].to_vec());
+                (k * 1_000_000, v.collect())
+            })
+            .collect();
+        assert_eq!(got, want, "{}", ch.topic);
+    }
+}
+
 #[test]
 fn round_trip_channels_schemas_counts_values_and_attachments() {
     let p = logged();
@@ -56,8 +119,8 @@ fn round_trip_channels_schemas_counts_values_and_attachments() {
     let topics: Vec<&str> = channels.iter().map(|c| c.topic.as_str()).collect();
     assert_eq!(
         topics,
-        ["/c", "/s", "/pi/p", "/pi/i", "/pi/ki", "/pi/sum", "/d", "/m", "/att", "/tf", "/scene"],
-        "`quiet` has log: false"
+        ["/c", "/s", "/pi", "/d", "/m", "/att", "/tf", "/scene"],
+        "`quiet` has log: false; the subsystem instance `pi` is one channel"
     );
     let tf = channels.iter().find(|c| c.topic == "/tf").unwrap();
     assert_eq!(
@@ -88,6 +151,24 @@ fn round_trip_channels_schemas_counts_values_and_attachments() {
     assert_eq!(c.fields[0].width, 3);
     let d = channels.iter().find(|c| c.topic == "/d").unwrap();
     assert_eq!(d.metadata["sample_time"], "period 0.01 s, offset 0 s");
+    // The instance's blocks are nested messages; equal layouts share one type.
+    let pi = channels.iter().find(|c| c.topic == "/pi").unwrap();
+    assert_eq!(
+        (pi.schema.as_str(), pi.messages),
+        ("ferrolink/msg/Pi", 200 / 2 + 1)
+    );
+    assert_eq!(
+        pi.fields
+            .iter()
+            .map(|f| f.name.as_str())
+            .collect::<Vec<_>>(),
+        ["p.y", "i.y", "ki.y", "sum.y"]
+    );
+    assert_eq!(
+        (pi.metadata["kind"].as_str(), pi.metadata["kind.i"].as_str()),
+        ("subsystem", "integrator")
+    );
+    assert!(pi.metadata["file"].ends_with("subsystems/pi.yaml"));
     // Values equal what the simulation produced, at the right times.
     for ch in channel_plans(&p) {
         let id = channels.iter().find(|c| c.topic == ch.topic).unwrap().id;
@@ -180,7 +261,7 @@ fn round_trip_channels_schemas_counts_values_and_attachments() {
     let control = &report.roles[&Role::Control][0];
     assert_eq!(
         at(control),
-        ("pi.u", "/pi/sum", "y", 0),
+        ("pi.u", "/pi", "sum.y", 0),
         "a subsystem outport is logged as the block output behind it"
     );
     let position = &report.roles[&Role::Position];
@@ -280,12 +361,18 @@ fn python_mcap_readers_decode_every_channel_to_the_simulated_values() {
         eprintln!("skipped: python3 with mcap and mcap-ros2-support is not installed");
         return;
     }
-    let p = logged();
-    let path = tmp("python.mcap");
-    let (_, mem) = run_logged(&p, &path);
-    let dir = tmp("python-expected");
+    python_check(&logged(), "python");
+    python_check(&nested(), "python-nested");
+}
+
+/// Logs `p`, writes the simulated values as the CSVs `check_mcap.py` expects, and runs
+/// it on the log.
+fn python_check(p: &Plan, name: &str) {
+    let path = tmp(&format!("{name}.mcap"));
+    let (_, mem) = run_logged(p, &path);
+    let dir = tmp(&format!("{name}-expected"));
     std::fs::create_dir_all(&dir).unwrap();
-    for ch in channel_plans(&p) {
+    for ch in channel_plans(p) {
         let mut text = String::from("t_ns");
         for f in &ch.fields {
             for i in 0..f.width {
@@ -314,7 +401,23 @@ fn python_mcap_readers_decode_every_channel_to_the_simulated_values() {
         let name = format!("{}.csv", ch.topic.trim_start_matches('/').replace('/', "."));
         std::fs::write(dir.join(name), text).unwrap();
     }
-    let pose = p.pose.as_ref().expect("the fixture logs a pose");
+    if let Some(pose) = p.pose.as_ref() {
+        write_tf_csv(pose, &mem, &dir);
+    }
+    let out = std::process::Command::new("python3")
+        .arg(root().join("tests/python/check_mcap.py"))
+        .arg(&path)
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    eprintln!("{stdout}{}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.status.success(), "{name}: {stdout}");
+    assert!(stdout.contains("all values equal"));
+}
+
+/// The expected `/tf` values: position and attitude at every pose step.
+fn write_tf_csv(pose: &ferrolink::graph::passes::plan::PosePlan, mem: &MemoryRecorder, dir: &Path) {
     let mut tf = String::from("t_ns,x,y,z,roll,pitch,yaw\n");
     for (i, &k) in mem
         .steps
@@ -332,16 +435,6 @@ fn python_mcap_readers_decode_every_channel_to_the_simulated_values() {
         tf += &format!("{},{}\n", k * 1_000_000, v.join(","));
     }
     std::fs::write(dir.join("tf.csv"), tf).unwrap();
-    let out = std::process::Command::new("python3")
-        .arg(root().join("tests/python/check_mcap.py"))
-        .arg(&path)
-        .arg(&dir)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    eprintln!("{stdout}{}", String::from_utf8_lossy(&out.stderr));
-    assert!(out.status.success(), "{stdout}");
-    assert!(stdout.contains("all values equal"));
 }
 
 #[test]

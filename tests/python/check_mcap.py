@@ -9,7 +9,8 @@ independently of the Rust code. A `/scene` channel must hold one JSON SceneUpdat
 
 EXPECTED_DIR holds one CSV per channel, named like the topic (`/a/b` -> `a.b.csv`), written
 by the Rust test from the values the simulation produced: a `t_ns` column, then one
-column per field element (`field` or `field[i]`). Every channel of the log must have a
+column per field element (`field` or `field[i]`, where `field` is a dotted path into
+nested messages for a subsystem instance's channel, `sum.y`). Every channel of the log must have a
 CSV, every message must decode with the ros2 decoder, and every value must equal the
 simulation's bit for bit. Exit 0 on success, 1 with a message otherwise.
 """
@@ -66,7 +67,10 @@ def main(log_path, expected_dir):
                 continue
             for col, text in zip(header[1:], row[1:]):
                 field, _, idx = col.partition("[")
-                value = getattr(decoded, field)
+                value = decoded
+                # A subsystem instance's channel nests its blocks: `sum.y`.
+                for part in field.split("."):
+                    value = getattr(value, part)
                 if idx:
                     value = value[int(idx[:-1])]
                 want = float(text)

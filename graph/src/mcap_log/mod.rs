@@ -1,7 +1,9 @@
-//! MCAP logging: every logged block as a CDR channel with a ros2msg schema generated
-//! from its ports, written by a thread of its own, so encoding overlaps the simulation.
+//! MCAP logging: every logged top-level block and subsystem instance as a CDR channel
+//! with a ros2msg schema generated from its ports, written by a thread of its own, so
+//! encoding overlaps the simulation.
 //!
-//! - one channel per block, one field per port (`float64`, or `float64[N]`);
+//! - one channel per top-level block, one field per port (`float64`, or `float64[N]`);
+//!   one channel per subsystem instance, its blocks nested messages ([`layout`]);
 //! - `log_time = publish_time = k·dt` in integer nanoseconds from the step counter;
 //! - attachments: every source file as loaded (diagram files and the data files blocks
 //!   read), and the resolved parameters;
@@ -9,16 +11,25 @@
 //!   start and `run_end` (status, reason, step, time) at the end, also after a failure;
 //! - metadata `report` (the resolved `report:` section, see [`report_record`]) when the
 //!   diagram has one;
-//! - the simulation thread copies floats into preallocated batches and hands them over a
-//!   bounded queue ([`handoff`]: backpressure, bounded memory); nothing allocates per
-//!   step, blocked or not;
-//! - the same plan and seed give a byte-identical file (no wall-clock anywhere,
-//!   single-threaded zstd).
+//! - the simulation thread copies floats into preallocated batches ([`gather`]) and hands
+//!   them over a bounded queue ([`handoff`]: backpressure, bounded memory); nothing
+//!   allocates per step, blocked or not;
+//! - the writer thread encodes messages straight into the chunk being filled
+//!   ([`chunk`], [`records`]); a full chunk is compressed in one zstd call, on a thread
+//!   of its own when there is a core for it ([`pipe`]), and written by [`file`];
+//! - the same plan and seed give a byte-identical file (no wall-clock anywhere; a
+//!   chunk's bytes depend on its messages only, chunks are cut by size and written in
+//!   order).
 
+pub mod chunk;
+pub mod file;
+pub mod gather;
 pub mod handoff;
 pub mod layout;
+pub mod pipe;
 pub mod pose;
 pub mod read;
+pub mod records;
 pub mod recover;
 pub mod report_record;
 pub mod run_record;
@@ -35,8 +46,11 @@ use std::thread::JoinHandle;
 use crate::passes::plan::Plan;
 use crate::recorder::{RecordError, Recorder};
 use crate::sim::{Outcome, Status};
+use chunk::Compression;
+use file::McapFile;
 use handoff::{bounded, Receiver, Sender};
 use layout::{channel_plans, ChannelPlan};
+use pipe::ChunkPipe;
 pub use run_record::RunInfo;
 use writer::{run_writer, Batch, ToWriter, WriteStats};
 
@@ -44,6 +58,21 @@ use writer::{run_writer, Batch, ToWriter, WriteStats};
 const POOL: usize = 4;
 /// Float values per batch (about 512 KiB).
 const BATCH_VALUES: usize = 65_536;
+/// Bytes of message records at which a chunk is cut (before compression): the `mcap`
+/// crate's default. 4 MiB chunks measured no smaller and no faster.
+const CHUNK_BYTES: usize = 1 << 20;
+/// How chunks are compressed: zstd's fast level -3. On the paper loop's default log it
+/// costs 0.43x the instructions of level 3 for a file 4 % larger (31.7 against
+/// 30.6 MB); level -5 saves 16 % more for 5 % more bytes, and no compression makes the
+/// file 1.6x larger.
+const COMPRESSION: Compression = Compression::Zstd(-3);
+
+/// Whether chunks are compressed on a thread of their own, while the writer fills the
+/// next one: only with a core to spare beyond the simulation's and the writer's (on two
+/// cores the third thread only takes turns with them). The file is the same either way.
+fn seal_on_a_thread() -> bool {
+    std::thread::available_parallelism().is_ok_and(|n| n.get() >= 3)
+}
 
 /// A [`Recorder`] writing an MCAP file.
 pub struct McapRecorder {
@@ -56,7 +85,7 @@ pub struct McapRecorder {
 }
 
 struct Running {
-    layout: Arc<WriterLayout>,
+    gather: gather::Gather,
     tx: Sender<ToWriter>,
     free: Receiver<Batch>,
     current: Batch,
@@ -103,9 +132,9 @@ impl McapRecorder {
     }
 }
 
-/// The writer with schemas, channels, attachments, the `run` record and the scene
-/// written, and the channel ids of the layout.
-type Opened = (mcap::Writer<BufWriter<File>>, WriterLayout);
+/// The file with schemas, channels, attachments and the `run` record written, the
+/// chunk pipe, and the channel ids of the layout.
+type Opened = (McapFile<BufWriter<File>>, ChunkPipe, WriterLayout);
 
 /// What the writer thread needs to encode a batch.
 pub struct WriterLayout {
@@ -113,6 +142,10 @@ pub struct WriterLayout {
     pub channels: Vec<(ChannelPlan, u16)>,
     /// The pose and the `/tf` channel id.
     pub pose: Option<(crate::passes::plan::PosePlan, u16)>,
+    /// The `/scene` message (JSON), written at t = 0, with a pose.
+    pub scene: Option<Vec<u8>>,
+    /// Bytes of message records at which a chunk is cut.
+    pub chunk_bytes: usize,
 }
 
 impl WriterLayout {
@@ -138,23 +171,12 @@ fn create_error(path: &Path, e: &std::io::Error) -> String {
 
 /// Writes everything but the messages; any error names `path` and the OS's reason.
 fn open_writer(file: File, path: &Path, plan: &Plan, info: &RunInfo) -> Result<Opened, String> {
-    let failed = |e: mcap::McapError| {
-        format!(
-            "cannot write the log {}: {}",
-            path.display(),
-            writer::reason(&e)
-        )
-    };
-    open_writer_inner(file, plan, info).map_err(failed)
+    open_writer_inner(file, plan, info)
+        .map_err(|e| format!("cannot write the log {}: {e}", path.display()))
 }
 
-fn open_writer_inner(file: File, plan: &Plan, info: &RunInfo) -> Result<Opened, mcap::McapError> {
-    let options = mcap::WriteOptions::new()
-        .compression(Some(mcap::Compression::Zstd))
-        // Single-threaded zstd: measured faster here, and deterministic.
-        .compression_threads(0)
-        .library(info.tool.clone());
-    let mut w = options.create(BufWriter::with_capacity(1 << 20, file))?;
+fn open_writer_inner(file: File, plan: &Plan, info: &RunInfo) -> std::io::Result<Opened> {
+    let mut w = McapFile::create(BufWriter::with_capacity(1 << 20, file), &info.tool)?;
     let mut layout = Vec::new();
     let mut schema_ids: BTreeMap<String, u16> = BTreeMap::new();
     let plans = channel_plans(plan);
@@ -171,8 +193,13 @@ fn open_writer_inner(file: File, plan: &Plan, info: &RunInfo) -> Result<Opened, 
         let cid = w.add_channel(sid, &ch.topic, "cdr", &ch.metadata)?;
         layout.push((ch, cid));
     }
-    let pose = match &plan.pose {
-        None => None,
+    // Chunk slots: the block channels, then `/tf` and `/scene` (unused without a pose).
+    let mut ids: Vec<u16> = layout.iter().map(|(_, id)| *id).collect();
+    let (pose, scene) = match &plan.pose {
+        None => {
+            ids.extend([0, 0]);
+            (None, None)
+        }
         Some(p) => {
             let sid = w.add_schema(
                 "tf2_msgs/msg/TFMessage",
@@ -186,61 +213,50 @@ fn open_writer_inner(file: File, plan: &Plan, info: &RunInfo) -> Result<Opened, 
                 pose::SCENE_SCHEMA.as_bytes(),
             )?;
             let scene = w.add_channel(sid, "/scene", "json", &BTreeMap::new())?;
-            let header = mcap::records::MessageHeader {
-                channel_id: scene,
-                sequence: 0,
-                log_time: 0,
-                publish_time: 0,
-            };
-            w.write_to_known_channel(&header, pose::scene_json(&p.frame, p.arm).as_bytes())?;
-            Some((p.clone(), tf))
+            ids.extend([tf, scene]);
+            (
+                Some((p.clone(), tf)),
+                Some(pose::scene_json(&p.frame, p.arm).into_bytes()),
+            )
         }
     };
     let layout = WriterLayout {
         channels: layout,
         pose,
+        scene,
+        chunk_bytes: CHUNK_BYTES,
     };
     for f in plan.sources.files() {
-        w.attach(&mcap::Attachment {
-            log_time: 0,
-            create_time: 0,
-            name: format!("{}{}", run_record::SOURCE_PREFIX, f.display),
-            media_type: "application/yaml".into(),
-            data: std::borrow::Cow::Borrowed(f.text.as_bytes()),
-        })?;
+        let name = format!("{}{}", run_record::SOURCE_PREFIX, f.display);
+        w.attach(&name, "application/yaml", f.text.as_bytes())?;
     }
     // Data files under the same prefix and naming, so a rerun lays them out beside the
     // diagram files exactly where the blocks look for them.
     for f in plan.sources.data_files() {
-        w.attach(&mcap::Attachment {
-            log_time: 0,
-            create_time: 0,
-            name: format!("{}{}", run_record::SOURCE_PREFIX, f.display),
-            media_type: f.media_type.clone(),
-            data: std::borrow::Cow::Borrowed(&f.bytes),
-        })?;
+        let name = format!("{}{}", run_record::SOURCE_PREFIX, f.display);
+        w.attach(&name, &f.media_type, &f.bytes)?;
     }
-    w.attach(&mcap::Attachment {
-        log_time: 0,
-        create_time: 0,
-        name: run_record::RESOLVED_PARAMS.into(),
-        media_type: "application/yaml".into(),
-        data: std::borrow::Cow::Owned(run_record::resolved_params(plan).into_bytes()),
-    })?;
-    w.write_metadata(&mcap::records::Metadata {
-        name: "run".into(),
-        metadata: run_record::run_metadata(plan, info),
-    })?;
+    let params = run_record::resolved_params(plan);
+    w.attach(
+        run_record::RESOLVED_PARAMS,
+        "application/yaml",
+        params.as_bytes(),
+    )?;
+    w.metadata("run", &run_record::run_metadata(plan, info))?;
     if let Some(metadata) = report {
-        w.write_metadata(&mcap::records::Metadata {
-            name: report_record::RECORD.into(),
-            metadata,
-        })?;
+        w.metadata(report_record::RECORD, &metadata)?;
     }
-    // To the disk now (no chunk is open after the attachments, so this only empties the
-    // buffer): a full disk stops the run before its first step, not at its end.
+    // To the disk now: a full disk stops the run before its first step, not at its end.
     w.flush()?;
-    Ok((w, layout))
+    let widest = layout
+        .channels
+        .iter()
+        .map(|(c, _)| c.n_values())
+        .max()
+        .unwrap_or(0);
+    let capacity = CHUNK_BYTES + 2 * (records::MESSAGE_HEADER + 4 + 8 * widest.max(64));
+    let pipe = ChunkPipe::new(COMPRESSION, &ids, capacity, seal_on_a_thread())?;
+    Ok((w, pipe, layout))
 }
 
 impl Recorder for McapRecorder {
@@ -249,7 +265,7 @@ impl Recorder for McapRecorder {
             Some(f) => f,
             None => File::create(&self.path).map_err(|e| create_error(&self.path, &e))?,
         };
-        let (writer, layout) = open_writer(file, &self.path, plan, &self.info)?;
+        let (writer, pipe, layout) = open_writer(file, &self.path, plan, &self.info)?;
         let per_step = layout.values_at(0).max(1);
         let steps_per_batch = (BATCH_VALUES / per_step).max(1);
         let (tx, rx) = bounded::<ToWriter>(POOL);
@@ -261,6 +277,7 @@ impl Recorder for McapRecorder {
         for _ in 0..POOL {
             free_tx.send(new_batch()).map_err(|_| "pool")?;
         }
+        let gather = gather::Gather::new(&layout);
         let layout = Arc::new(layout);
         let error = Arc::new(Mutex::new(None));
         let dt_ns = (plan.sim.dt * 1e9).round() as u64;
@@ -268,10 +285,10 @@ impl Recorder for McapRecorder {
             let (layout, error, path) = (layout.clone(), error.clone(), self.path.clone());
             std::thread::Builder::new()
                 .name("mcap-writer".into())
-                .spawn(move || run_writer(writer, &path, layout, dt_ns, rx, free_tx, error))?
+                .spawn(move || run_writer(writer, pipe, &path, layout, dt_ns, rx, free_tx, error))?
         };
         self.running = Some(Running {
-            layout,
+            gather,
             tx,
             free,
             current: new_batch(),
@@ -289,23 +306,7 @@ impl Recorder for McapRecorder {
         if let Some(e) = r.error.lock().unwrap_or_else(|p| p.into_inner()).clone() {
             return Err(e.into());
         }
-        let mut any = false;
-        for (ch, _) in &r.layout.channels {
-            if step % ch.every == 0 {
-                any = true;
-                for f in &ch.fields {
-                    r.current
-                        .values
-                        .extend_from_slice(&signals[f.signals.clone()]);
-                }
-            }
-        }
-        if let Some((p, _)) = r.layout.pose.as_ref().filter(|(p, _)| step % p.every == 0) {
-            any = true;
-            r.current
-                .values
-                .extend(p.position.iter().chain(&p.attitude).map(|&i| signals[i]));
-        }
+        let any = r.gather.copy_due(step, signals, &mut r.current.values);
         if any {
             r.current.steps.push(step);
             if r.current.steps.len() >= r.steps_per_batch {

@@ -71,29 +71,85 @@ enum Index {
     Recovered(Recovered),
 }
 
-/// Parses a ferrolink ros2msg schema (`float64 name` / `float64[N] name` lines).
+/// Parses a ferrolink ros2msg schema into its float64 fields: `float64 name` and
+/// `float64[N] name` lines, and fields of nested ferrolink types (a subsystem
+/// instance's blocks), flattened to dotted paths (`hgo.xhat`) in message order, which
+/// is the order of their values in the CDR message. `None` for any other schema.
 pub fn parse_schema(text: &str) -> Option<Vec<SchemaField>> {
+    // The main definition, then `MSG: pkg/Type` sections after separator lines.
+    let mut sections = text.split('\n').fold(vec![String::new()], |mut acc, line| {
+        if line.len() >= 3 && line.trim_end().chars().all(|c| c == '=') {
+            acc.push(String::new());
+        } else {
+            let last = acc.last_mut().expect("one section at least");
+            last.push_str(line);
+            last.push('\n');
+        }
+        acc
+    });
+    let main = sections.remove(0);
+    let mut types: BTreeMap<String, String> = BTreeMap::new();
+    for sec in sections {
+        let sec = sec.trim_start();
+        let (first, rest) = sec.split_once('\n').unwrap_or((sec, ""));
+        let name = first.trim().strip_prefix("MSG:")?.trim();
+        types.insert(short_type(name), rest.to_string());
+    }
     let mut out = Vec::new();
-    for line in text
+    let mut budget = MAX_LINES;
+    flatten(&main, "", &types, 0, &mut budget, &mut out)?;
+    Some(out)
+}
+
+/// `pkg/msg/Type` and `pkg/Type` name the same type.
+fn short_type(name: &str) -> String {
+    match (name.split('/').next(), name.rsplit('/').next()) {
+        (Some(pkg), Some(ty)) if pkg != ty => format!("{pkg}/{ty}"),
+        _ => name.to_string(),
+    }
+}
+
+/// Nesting deeper than this is not a ferrolink schema (nor is a cyclic one).
+const MAX_DEPTH: usize = 32;
+/// Lines read, over every expansion of every nested type: bounds what a corrupt schema
+/// costs (a type used twice by a type used twice... doubles at each level).
+const MAX_LINES: usize = 1 << 20;
+
+fn flatten(
+    def: &str,
+    prefix: &str,
+    types: &BTreeMap<String, String>,
+    depth: usize,
+    budget: &mut usize,
+    out: &mut Vec<SchemaField>,
+) -> Option<()> {
+    if depth > MAX_DEPTH {
+        return None;
+    }
+    for line in def
         .lines()
         .map(str::trim)
         .filter(|l| !l.is_empty() && !l.starts_with('#'))
     {
+        *budget = budget.checked_sub(1)?;
         let (ty, name) = line.split_once(' ')?;
+        let name = format!("{prefix}{}", name.trim());
         let width = match ty {
             "float64" => 1,
-            t => t
+            t if t.starts_with("float64[") => t
                 .strip_prefix("float64[")?
                 .strip_suffix(']')?
                 .parse()
                 .ok()?,
+            t => {
+                let inner = types.get(&short_type(t))?;
+                flatten(inner, &format!("{name}."), types, depth + 1, budget, out)?;
+                continue;
+            }
         };
-        out.push(SchemaField {
-            name: name.trim().to_string(),
-            width,
-        });
+        out.push(SchemaField { name, width });
     }
-    Some(out)
+    Some(())
 }
 
 impl LogReader {
@@ -378,4 +434,54 @@ impl LogReader {
 
 fn read(path: &std::path::Path) -> Result<Vec<u8>, String> {
     std::fs::read(path).map_err(|e| format!("cannot read {}: {e}", path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names(text: &str) -> Option<Vec<(String, usize)>> {
+        parse_schema(text).map(|f| f.into_iter().map(|f| (f.name, f.width)).collect())
+    }
+
+    #[test]
+    fn nested_types_flatten_to_dotted_fields_in_message_order() {
+        let sep = "=".repeat(80);
+        let text = format!(
+            "ferrolink/Pi a\nfloat64[2] both\nferrolink/msg/Pi b\n{sep}\nMSG: ferrolink/Pi\n\
+             ferrolink/Gain p\nfloat64 x\n{sep}\nMSG: ferrolink/Gain\nfloat64 y\n"
+        );
+        let want = [
+            ("a.p.y", 1),
+            ("a.x", 1),
+            ("both", 2),
+            ("b.p.y", 1),
+            ("b.x", 1),
+        ];
+        let want: Vec<(String, usize)> = want.iter().map(|(n, w)| (n.to_string(), *w)).collect();
+        assert_eq!(names(&text), Some(want));
+        assert_eq!(names("float64 y\nfloat64[3] z\n").unwrap().len(), 2);
+    }
+
+    #[test]
+    fn other_and_cyclic_schemas_are_not_ferrolink_schemas() {
+        assert_eq!(names(super::super::pose::TF_SCHEMA), None);
+        let sep = "=".repeat(80);
+        assert_eq!(
+            names(&format!(
+                "ferrolink/A a\n{sep}\nMSG: ferrolink/A\nferrolink/A a\n"
+            )),
+            None
+        );
+        assert_eq!(names("ferrolink/Missing m\n"), None);
+        assert_eq!(names("string s\n"), None);
+        // Each type uses the next twice: 2^30 fields, refused within the line budget.
+        let mut text = String::from("ferrolink/T0 a\nferrolink/T0 b\n");
+        for i in 0..30 {
+            let next = format!("ferrolink/T{} a\nferrolink/T{} b\n", i + 1, i + 1);
+            text += &format!("{sep}\nMSG: ferrolink/T{i}\n{next}");
+        }
+        text += &format!("{sep}\nMSG: ferrolink/T30\nfloat64 y\n");
+        assert_eq!(names(&text), None);
+    }
 }

@@ -65,11 +65,10 @@ pub fn encode(plan: &Plan, channels: &[ChannelPlan]) -> Option<BTreeMap<String, 
                 // The plan pass checked that every report signal is logged.
                 let (topic, field, index) = channels
                     .iter()
-                    .filter(|c| c.block == e.block)
                     .find_map(|c| {
                         c.fields
                             .iter()
-                            .find(|f| f.signals.contains(&e.signal))
+                            .find(|f| f.block == e.block && f.signals.contains(&e.signal))
                             .map(|f| (c.topic.as_str(), f.name.as_str(), e.signal - f.signals.start))
                     })
                     .unwrap_or(("", "", 0));
