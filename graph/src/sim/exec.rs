@@ -133,14 +133,23 @@ impl<'p> Exec<'p> {
                 end: to_u32(fetches.len()),
             }
         };
+        // Each block's offsets interned once, though it may have several calls.
         let mut offsets = Offsets::default();
-        let mut eval = |b: usize, fetch: Span| {
+        let layout: Vec<(Span, Span)> = plan
+            .blocks
+            .iter()
+            .map(|pb| {
+                let spec = pb.block.spec();
+                let inputs = offsets.intern(spec.input_offsets());
+                (inputs, offsets.intern(spec.output_offsets()))
+            })
+            .collect();
+        let eval = |b: usize, fetch: Span| {
             let pb = &plan.blocks[b];
-            let spec = pb.block.spec();
             Eval {
                 block: pb.block.as_ref(),
-                in_offsets: offsets.intern(spec.input_offsets()),
-                out_offsets: offsets.intern(spec.output_offsets()),
+                in_offsets: layout[b].0,
+                out_offsets: layout[b].1,
                 inputs: Span::of(&pb.inputs),
                 outputs: Span::of(&pb.outputs),
                 xc: Span::of(&pb.xc),

@@ -19,17 +19,27 @@ pub(crate) struct Offsets<'p> {
     pool: Vec<usize>,
     /// Where each distinct list is in `pool` (while the schedule is resolved).
     index: HashMap<&'p [usize], Span>,
+    /// The list interned last: neighbouring blocks mostly share one, and comparing two
+    /// short lists is cheaper than hashing one.
+    last: Option<(&'p [usize], Span)>,
 }
 
 impl<'p> Offsets<'p> {
     /// Where `offsets` is in the pool, adding it when it is new.
     pub fn intern(&mut self, offsets: &'p [usize]) -> Span {
+        if let Some((l, s)) = self.last {
+            if l == offsets {
+                return s;
+            }
+        }
         let pool = &mut self.pool;
-        *self.index.entry(offsets).or_insert_with(|| {
+        let s = *self.index.entry(offsets).or_insert_with(|| {
             let start = pool.len();
             pool.extend_from_slice(offsets);
             Span::of(&(start..pool.len()))
-        })
+        });
+        self.last = Some((offsets, s));
+        s
     }
 
     /// The pool, once every list is in it.
