@@ -8,7 +8,7 @@ show the checker fails when a figure or a table is broken.
 
     apt-get install -y chromium chromium-driver
     python3 -m pip install selenium pytest
-    python3 -m pytest tests/browser -v
+    FERROLINK_BIN=target/debug/ferrolink python3 -m pytest -p no:cacheprovider -v tests/browser
 """
 import base64
 import os
