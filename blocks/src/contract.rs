@@ -376,6 +376,9 @@ pub struct Inputs<'a> {
 
 impl<'a> Inputs<'a> {
     /// A view of `data` split at `offsets` (from [`BlockSpec::input_offsets`]).
+    // Called for every block at every solver stage: inline across crates also in the
+    // dev profile, where its debug assertion keeps it out of the automatic heuristic.
+    #[inline]
     pub fn new(data: &'a [f64], offsets: &'a [usize]) -> Self {
         debug_assert_eq!(data.len(), *offsets.last().unwrap_or(&0));
         Inputs { data, offsets }
@@ -421,6 +424,9 @@ pub struct Outputs<'a> {
 
 impl<'a> Outputs<'a> {
     /// A view of `data` split at `offsets` (from [`BlockSpec::output_offsets`]).
+    // Called for every block at every solver stage: inline across crates also in the
+    // dev profile, where its debug assertion keeps it out of the automatic heuristic.
+    #[inline]
     pub fn new(data: &'a mut [f64], offsets: &'a [usize]) -> Self {
         debug_assert_eq!(data.len(), *offsets.last().unwrap_or(&0));
         Outputs { data, offsets }
