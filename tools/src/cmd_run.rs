@@ -1,5 +1,6 @@
 //! `ferrolink run FILE`: compile, simulate, summarise.
 
+use std::cell::RefCell;
 use std::path::Path;
 use std::time::Instant;
 
@@ -10,6 +11,8 @@ use ferrolink_graph::mcap_log::{McapRecorder, RunInfo};
 use ferrolink_graph::recorder::{NullRecorder, Recorder, Tee};
 use ferrolink_graph::{RunOptions, SimError, Status};
 
+use crate::live::pace::{Paced, Pacer, WallClock};
+use crate::live::{Live, LiveArgs};
 use crate::progress::Progress;
 use crate::report::metrics::Metrics;
 use crate::report::recorder::ReportRecorder;
@@ -19,7 +22,9 @@ use crate::report::summary::summary as report_summary;
 const MAX_FINAL_LINES: usize = 40;
 
 /// Runs `file`, logging to `out` when given; with `compile`, on a kernel compiled on
-/// demand when the tool has none for its structure.
+/// demand when the tool has none for its structure; served live and paced as `live`
+/// says.
+#[allow(clippy::too_many_arguments)]
 pub fn run(
     file: &Path,
     mut set: Vec<String>,
@@ -28,6 +33,7 @@ pub fn run(
     quiet: bool,
     interpreted: bool,
     compile: bool,
+    live: LiveArgs,
 ) -> u8 {
     if let Some(s) = stop {
         set.push(format!("sim.stop={s}"));
@@ -60,6 +66,27 @@ pub fn run(
             plan.sim.dt
         );
     }
+    // The server is bound before the run (and before the log is created, which
+    // truncates an existing one): an address in use costs no simulation time.
+    let mut live_view = match live
+        .addr
+        .map(|a| Live::start(&plan, a, &file.display().to_string(), cancel.clone()))
+    {
+        None => None,
+        Some(Ok(l)) => {
+            if !quiet {
+                eprintln!(
+                    "live: serving ws://{} (Foxglove: Open connection, Foxglove WebSocket)",
+                    l.addr()
+                );
+            }
+            Some(l)
+        }
+        Some(Err(e)) => {
+            eprintln!("{}: error: {e}", file.display());
+            return crate::SIM_FAILED;
+        }
+    };
     // The log file is created before the run: a missing or read-only folder costs no
     // simulation time (a full disk is found when the recorder begins, before step 0).
     let mut mcap = match out.map(|p| {
@@ -80,7 +107,19 @@ pub fn run(
         }
     };
     let mut progress = Progress::new(quiet);
-    let mut report = |k, n| progress.update(k, n);
+    let rate = live.rate();
+    let pacer = RefCell::new(Pacer::new(
+        WallClock::default(),
+        rate.unwrap_or(f64::INFINITY),
+    ));
+    let dt = plan.sim.dt;
+    let mut report = |k, n| {
+        progress.update(k, n);
+        // Paces a diagram that logs little as well (this is called every 1024 steps).
+        if rate.is_some() {
+            pacer.borrow_mut().wait_until(k as f64 * dt);
+        }
+    };
     let started = Instant::now();
     // With a `report:` section, the report's signals are kept in memory for the summary.
     let mut summary = plan.report.as_ref().map(ReportRecorder::new);
@@ -95,6 +134,29 @@ pub fn run(
         (None, Some(s)) => s,
         (None, None) => &mut null,
     };
+    // The live view and the pace wrap whichever recorders the run has.
+    let mut with_live;
+    let rec: &mut dyn Recorder = match live_view.as_mut() {
+        Some(l) => {
+            with_live = Tee {
+                a: rec,
+                b: &mut l.recorder,
+            };
+            &mut with_live
+        }
+        None => rec,
+    };
+    let mut paced;
+    let rec: &mut dyn Recorder = match rate {
+        Some(_) => {
+            paced = Paced {
+                inner: rec,
+                pacer: &pacer,
+            };
+            &mut paced
+        }
+        None => rec,
+    };
     let run = crate::kernels::simulate(
         &plan,
         rec,
@@ -107,7 +169,7 @@ pub fn run(
     let outcome = run.outcome;
     let wall = started.elapsed().as_secs_f64();
     progress.finish();
-    match &outcome.status {
+    let code = match &outcome.status {
         Status::Completed => {
             if !quiet {
                 println!(
@@ -175,7 +237,11 @@ pub fn run(
             }
             crate::SIM_FAILED
         }
+    };
+    if let Some(l) = live_view {
+        l.finish(quiet);
     }
+    code
 }
 
 fn print_final_values(plan: &ferrolink_graph::Plan, signals: &[f64]) {

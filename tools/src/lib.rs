@@ -34,6 +34,7 @@ mod escape;
 mod graph_view;
 mod kernels;
 pub mod linearize;
+pub mod live;
 mod ondemand;
 mod progress;
 mod report;
@@ -103,6 +104,18 @@ enum Command {
         /// source the tool was built from gone), runs on the interpreter with a note.
         #[arg(long, conflicts_with = "interpreted")]
         compile: bool,
+        /// Serve the run live over the Foxglove WebSocket protocol (in Foxglove: Open
+        /// connection, Foxglove WebSocket, ws://ADDR:PORT), with the log's channels, on
+        /// 127.0.0.1:8765 without an address; paced at real time unless `--realtime`
+        /// says otherwise. After the run it serves the last state until Ctrl-C. Give
+        /// it after FILE, or as `--live=ADDR:PORT`. An address that cannot be bound
+        /// exits 1 before the run.
+        #[arg(long, value_name = "ADDR:PORT", num_args = 0..=1, default_missing_value = live::DEFAULT_ADDR)]
+        live: Option<std::net::SocketAddr>,
+        /// Pace the simulation at R times wall-clock speed (1 by default with `--live`,
+        /// unpaced without; `inf`: as fast as it goes).
+        #[arg(long, value_name = "R", value_parser = live::pace::parse_rate)]
+        realtime: Option<f64>,
     },
     /// Summarise an MCAP log: channels, counts, time range, run metadata.
     Inspect {
@@ -377,6 +390,8 @@ pub fn main_with_registry(registry: Registry) -> ExitCode {
             quiet,
             interpreted,
             compile,
+            live,
+            realtime,
         } => match with_set_file(set_file.as_deref(), set) {
             Ok(set) => cmd_run::run(
                 &file,
@@ -386,6 +401,10 @@ pub fn main_with_registry(registry: Registry) -> ExitCode {
                 quiet,
                 interpreted,
                 compile,
+                live::LiveArgs {
+                    addr: live,
+                    realtime,
+                },
             ),
             Err(code) => code,
         },

@@ -162,9 +162,10 @@ pub fn run_writer(
 }
 
 /// Appends a CDR message of float64s: the little-endian encapsulation header, then the
-/// values (all float64, so none needs alignment padding).
+/// values (all float64, so none needs alignment padding). Also the live view's
+/// encoding, so its messages are the log's byte for byte.
 #[inline]
-fn put_cdr(out: &mut Vec<u8>, values: &[f64]) {
+pub fn put_cdr(out: &mut Vec<u8>, values: &[f64]) {
     out.extend_from_slice(&[0, 1, 0, 0]);
     let start = out.len();
     out.resize(start + 8 * values.len(), 0);

@@ -25,6 +25,13 @@ thead th{background:#f2f2f2;vertical-align:bottom}tbody th{text-align:left;font-
 nav ol{columns:2}figure{margin:1.5em 0}img{max-width:100%;height:auto;border:1px solid #eee}\
 figcaption{color:#333;margin-top:0.3em}";
 
+/// Where to watch the flight: the Foxglove layout (a path in the repository, not a link
+/// out, so the page stays self-contained).
+const FOXGLOVE: &str =
+    "<p>In Foxglove: the layout <code>docs/foxglove/ferrolink-paper.json</code> \
+of the ferrolink repository opens this log, or the flight live \
+(<code>ferrolink run FILE --live</code>); see docs/foxglove/README.md.</p>\n";
+
 /// Writes DIR/index.html: one self-contained page (inline CSS, PNGs embedded as base64
 /// data URIs, no external links) with the metrics tables (both runs side by side with
 /// ratios when vs is given) and every figure with its caption. Returns its path.
@@ -47,6 +54,7 @@ pub fn write_index(
         escape(&title)
     );
     let _ = writeln!(h, "<p class=\"meta\">{}</p>", escape(&meta(m, vs_m)));
+    h.push_str(FOXGLOVE);
 
     h.push_str("<h2>Tracking and estimation errors (RMSE)</h2>\n");
     h.push_str(&tables::rmse(m, vs_m));
