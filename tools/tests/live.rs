@@ -209,19 +209,19 @@ fn a_client_subscribes_and_decodes_the_signal_live_and_after_the_run() {
     let dir = tmp("serve");
     let out = dir.join("run.mcap");
     let out_s = out.display().to_string();
-    // 10 s simulated at 4x: 2.5 s of wall time, long enough to subscribe mid-run.
+    // 10 s simulated at 2x: 5 s of wall time, long enough to subscribe mid-run.
+    let spawned_at = Instant::now();
     let (child, mut err) = spawn(&[
         "run",
         SERVO,
         "--live",
         "127.0.0.1:0",
         "--realtime",
-        "4",
+        "2",
         "--out",
         &out_s,
     ]);
     let addr = served_addr(&err.wait_for("live: serving ws://"));
-    let served_at = Instant::now();
 
     // Without the subprotocol: refused, with a reason.
     {
@@ -303,9 +303,9 @@ fn a_client_subscribes_and_decodes_the_signal_live_and_after_the_run() {
         .as_str()
         .unwrap()
         .contains("run completed at t = 10 s"));
-    // Paced: 10 simulated seconds at 4x cannot end sooner than 2.5 s after the server
-    // started (the run starts after that); a lower bound only, never a speed figure.
-    assert!(served_at.elapsed() >= Duration::from_millis(2490));
+    // Paced: 10 simulated seconds at 2x cannot end sooner than 5 s after the tool was
+    // started (less the pacer's 1 ms of slack); a lower bound only, never a speed figure.
+    assert!(spawned_at.elapsed() >= Duration::from_millis(4990));
 
     // The floats are the signal, at the log's instants (every 10 steps of 1 ms), in order.
     assert!(waves.len() >= 40, "{} wave messages", waves.len());
