@@ -108,10 +108,9 @@ pub fn run(
     };
     let mut progress = Progress::new(quiet);
     let rate = live.rate();
-    let pacer = RefCell::new(Pacer::new(
-        WallClock::default(),
-        rate.unwrap_or(f64::INFINITY),
-    ));
+    let pacer = RefCell::new(
+        Pacer::new(WallClock::default(), rate.unwrap_or(f64::INFINITY)).with_stop(cancel.clone()),
+    );
     let dt = plan.sim.dt;
     let mut report = |k, n| {
         progress.update(k, n);

@@ -11,6 +11,8 @@
 //! The clock is a trait, so the pacing is tested against a fake clock, not timed.
 
 use std::cell::RefCell;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use ferrolink_graph::recorder::{RecordError, Recorder};
@@ -21,6 +23,9 @@ use ferrolink_graph::Plan;
 pub const MIN_SLEEP: Duration = Duration::from_millis(1);
 /// How far behind the simulation may fall before the pacer stops trying to catch up.
 pub const MAX_LAG: Duration = Duration::from_millis(250);
+/// The longest single sleep: a long wait (a slow `--realtime`, a sparse log) is cut into
+/// these, with the stop flag looked at in between, so Ctrl-C is heard at once.
+pub const MAX_SLEEP: Duration = Duration::from_millis(100);
 
 /// Parses `--realtime R`: a number above 0 (`inf` for unpaced).
 pub fn parse_rate(s: &str) -> Result<f64, String> {
@@ -67,6 +72,7 @@ pub struct Pacer<C: Clock> {
     /// (simulated time, clock time) that pacing counts from: the first call, or the
     /// last re-anchoring.
     anchor: Option<(f64, Duration)>,
+    stop: Option<Arc<AtomicBool>>,
 }
 
 impl<C: Clock> Pacer<C> {
@@ -76,7 +82,14 @@ impl<C: Clock> Pacer<C> {
             clock,
             rate,
             anchor: None,
+            stop: None,
         }
+    }
+
+    /// Stops waiting as soon as `stop` is set (the CLI's Ctrl-C flag).
+    pub fn with_stop(mut self, stop: Arc<AtomicBool>) -> Self {
+        self.stop = Some(stop);
+        self
     }
 
     /// Waits until simulated time `t` is due: `t / rate` after the anchor.
@@ -86,13 +99,20 @@ impl<C: Clock> Pacer<C> {
         }
         let now = self.clock.now();
         let (t0, w0) = *self.anchor.get_or_insert((t, now));
-        let target = w0 + Duration::from_secs_f64(((t - t0) / self.rate).max(0.0));
-        if now < target {
-            let d = target - now;
-            if d >= MIN_SLEEP {
+        // In seconds as f64: a tiny rate's wait would overflow a Duration.
+        let ahead = (t - t0) / self.rate - (now - w0).as_secs_f64();
+        if ahead >= MIN_SLEEP.as_secs_f64() {
+            let mut left = Duration::try_from_secs_f64(ahead).unwrap_or(Duration::MAX);
+            let stop = self.stop.clone();
+            while !left.is_zero() {
+                if stop.as_ref().is_some_and(|s| s.load(Ordering::Relaxed)) {
+                    return;
+                }
+                let d = left.min(MAX_SLEEP);
                 self.clock.sleep(d);
+                left -= d;
             }
-        } else if now - target > MAX_LAG {
+        } else if -ahead > MAX_LAG.as_secs_f64() {
             self.anchor = Some((t, now));
         }
     }
@@ -249,6 +269,24 @@ mod tests {
         for bad in ["0", "-1", "NaN", "fast", ""] {
             assert!(parse_rate(bad).is_err(), "{bad}");
         }
+    }
+
+    #[test]
+    fn a_long_wait_is_cut_into_short_sleeps_and_ends_on_stop() {
+        let stop = Arc::new(AtomicBool::new(false));
+        let mut p = pacer(1e-6).with_stop(stop.clone());
+        p.wait_until(0.0);
+        // 1 ms simulated at 1e-6: 1000 s, as sleeps of at most MAX_SLEEP.
+        p.wait_until(0.001);
+        let elapsed = p.clock.now - Duration::from_secs(100);
+        assert!((elapsed.as_secs_f64() - 1000.0).abs() < 1e-6, "{elapsed:?}");
+        assert_eq!(p.clock.sleeps, 10_000);
+        // A rate whose wait would overflow a Duration, and the stop flag already set:
+        // no sleep at all, no panic.
+        stop.store(true, Ordering::Relaxed);
+        let before = p.clock.sleeps;
+        p.wait_until(1e300);
+        assert_eq!(p.clock.sleeps, before);
     }
 
     #[test]
