@@ -19,4 +19,5 @@ mod rewiring;
 mod robustness;
 mod runs;
 mod solvers;
+mod swarm;
 mod user_blocks;

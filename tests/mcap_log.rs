@@ -426,12 +426,7 @@ fn write_tf_csv(pose: &ferrolink::graph::passes::plan::PosePlan, mem: &MemoryRec
         .filter(|(_, k)| *k % pose.every == 0)
     {
         let row = mem.row(i);
-        let v: Vec<String> = pose
-            .position
-            .iter()
-            .chain(&pose.attitude)
-            .map(|&j| format!("{:?}", row[j]))
-            .collect();
+        let v: Vec<String> = pose.indices().map(|j| format!("{:?}", row[j])).collect();
         tf += &format!("{},{}\n", k * 1_000_000, v.join(","));
     }
     std::fs::write(dir.join("tf.csv"), tf).unwrap();

@@ -132,20 +132,24 @@ pub enum SignalSelection {
     List(Vec<String>),
 }
 
-/// `log.pose`: a vehicle pose for Foxglove's 3D panel (`/tf`, and a body drawn by one
-/// scene message at t = 0).
+/// One entry of `log.pose`: a vehicle pose for Foxglove's 3D panel (`/tf`, and a body
+/// drawn by one scene message at t = 0). `log.pose` is one such mapping or a list of
+/// them; an entry whose signals name every instance of a counted entry
+/// (`vehicle[*].pos`) stands for one frame per instance.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PoseSpec {
-    /// Position signal, 3 elements (x, y, z in m, world frame), e.g. `quad.pos` or
-    /// `quad.x[0..3]`.
+    /// Position signal, 3 elements (x, y, z in m, world frame), e.g. `quad.pos`,
+    /// `quad.x[0..3]`, `vehicle_3.quad.pos` or `vehicle[*].pos` (every instance).
     pub position: String,
     /// Attitude signal: 3 elements (roll, pitch, yaw in rad, Z-Y-X Euler angles) or 4
     /// (a unit quaternion w, x, y, z).
     pub attitude: String,
-    /// The child frame (the body).
-    #[serde(default = "default_frame")]
-    pub frame: String,
+    /// The child frame (the body). Default `base_link`, or for `[*]` the instance id
+    /// (`vehicle_7`); a `frame` given with `[*]` gets the instance number appended
+    /// (`drone` -> `drone_7`).
+    #[serde(default)]
+    pub frame: Option<String>,
     /// The parent frame (the world).
     #[serde(default = "default_parent")]
     pub parent: String,
@@ -157,9 +161,9 @@ pub struct PoseSpec {
     pub arm: f64,
 }
 
-fn default_frame() -> String {
-    "base_link".into()
-}
+/// The child frame of a pose that names no `frame` and no `[*]`.
+pub const DEFAULT_FRAME: &str = "base_link";
+
 fn default_parent() -> String {
     "world".into()
 }
@@ -186,8 +190,10 @@ pub struct LogSpec {
     pub every: Option<u64>,
     /// Which signals.
     pub signals: SignalSelection,
-    /// A vehicle pose to publish as `/tf`.
-    pub pose: Option<PoseSpec>,
+    /// The vehicle poses to publish as `/tf` (empty: none).
+    pub pose: Vec<PoseSpec>,
+    /// Whether `log.pose` was written as a list (for locating an entry's errors).
+    pub pose_list: bool,
 }
 
 impl Default for LogSpec {
@@ -195,7 +201,8 @@ impl Default for LogSpec {
         LogSpec {
             every: None,
             signals: SignalSelection::All,
-            pose: None,
+            pose: Vec::new(),
+            pose_list: false,
         }
     }
 }
@@ -237,6 +244,26 @@ pub struct BlockEntry {
     pub file: Option<String>,
     /// The block's own log setting.
     pub log: Option<BlockLog>,
+    /// `count: N`: the entry stands for N instances `id_0` .. `id_{N-1}` (raw: a number,
+    /// `$param` or a `$` expression, resolved by the instantiate pass).
+    pub count: Option<serde_yaml::Value>,
+}
+
+/// The instance index after a counted entry's id in a connection: `vehicle[3].y`,
+/// `vehicle[*].u`, `vehicle[$i - 1].y`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum InstanceIndex {
+    /// `[*]`: every instance, the wire's index `$i` itself.
+    All,
+    /// `[k]`: instance k.
+    Fixed(usize),
+    /// `[expr]`: a formula of `$i` (and the diagram's numeric `$params`).
+    Expr {
+        /// The formula as written, between the brackets.
+        text: String,
+        /// Character offset of the formula in the connection text.
+        offset: usize,
+    },
 }
 
 /// Element selection on an endpoint: `[3]`, `[2..5]` (half-open) or `[2..=4]`.
@@ -253,6 +280,8 @@ pub struct Selection {
 pub struct Endpoint {
     /// Block id (or `in`/`out` inside a subsystem file).
     pub block: String,
+    /// The instance of a counted entry, `[k]`, `[*]` or `[$i - 1]` after the id.
+    pub instance: Option<InstanceIndex>,
     /// Port name.
     pub port: String,
     /// Element selection.
@@ -265,7 +294,14 @@ pub struct Endpoint {
 
 impl std::fmt::Display for Endpoint {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{}.{}", self.block, self.port)?;
+        f.write_str(&self.block)?;
+        match &self.instance {
+            None => {}
+            Some(InstanceIndex::All) => f.write_str("[*]")?,
+            Some(InstanceIndex::Fixed(k)) => write!(f, "[{k}]")?,
+            Some(InstanceIndex::Expr { text, .. }) => write!(f, "[{text}]")?,
+        }
+        write!(f, ".{}", self.port)?;
         match self.sel {
             Some(s) if s.end == s.start + 1 => write!(f, "[{}]", s.start),
             Some(s) => write!(f, "[{}..{}]", s.start, s.end),

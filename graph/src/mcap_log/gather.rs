@@ -36,10 +36,10 @@ impl Gather {
                 }
             }
         }
-        let pose = layout.pose.as_ref().map(|(p, _)| {
-            let idx = p.position.iter().chain(&p.attitude).copied().collect();
-            (p.every, idx)
-        });
+        let pose = layout
+            .pose
+            .as_ref()
+            .map(|(p, _)| (p.every, p.indices().collect()));
         Gather { runs, pose }
     }
 

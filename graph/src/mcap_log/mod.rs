@@ -161,7 +161,7 @@ impl WriterLayout {
             .pose
             .as_ref()
             .filter(|(p, _)| k % p.every == 0)
-            .map_or(0, |(p, _)| 3 + p.attitude.len())
+            .map_or(0, |(p, _)| p.n_values())
     }
 }
 
@@ -216,7 +216,7 @@ fn open_writer_inner(file: File, plan: &Plan, info: &RunInfo) -> std::io::Result
             ids.extend([tf, scene]);
             (
                 Some((p.clone(), tf)),
-                Some(pose::scene_json(&p.frame, p.arm).into_bytes()),
+                Some(pose::scene_json(&p.frames).into_bytes()),
             )
         }
     };

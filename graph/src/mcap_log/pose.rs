@@ -1,6 +1,9 @@
-//! The vehicle pose for Foxglove's 3D panel: `/tf` as `tf2_msgs/msg/TFMessage` (CDR,
-//! parent -> child), and one `foxglove.SceneUpdate` (JSON) at t = 0 that draws a
-//! plus-configuration quadrotor body locked to the child frame.
+//! The vehicle poses for Foxglove's 3D panel: `/tf` as `tf2_msgs/msg/TFMessage` (CDR,
+//! one transform parent -> child per frame, all frames of a step in one message), and
+//! one `foxglove.SceneUpdate` (JSON) at t = 0 that draws a plus-configuration quadrotor
+//! body locked to each child frame.
+
+use crate::passes::pose::PoseFrame;
 
 /// The ros2msg definition of `tf2_msgs/msg/TFMessage` with its dependencies, in the
 /// concatenated form ROS 2 bags and Foxglove use.
@@ -68,17 +71,10 @@ fn put_string(buf: &mut Vec<u8>, s: &str) {
     buf.push(0);
 }
 
-/// Encodes one TFMessage with one transform into `buf` (cleared first).
-/// `attitude` is roll, pitch, yaw, or a quaternion w, x, y, z.
-pub fn encode_tf(
-    buf: &mut Vec<u8>,
-    t_ns: u64,
-    parent: &str,
-    child: &str,
-    position: [f64; 3],
-    attitude: &[f64],
-) {
-    let q = match *attitude {
+/// The unit quaternion (w, x, y, z) of an attitude: roll, pitch, yaw, or a quaternion
+/// w, x, y, z (normalised; the identity when it is zero).
+fn quaternion(attitude: &[f64]) -> [f64; 4] {
+    match *attitude {
         [r, p, y] => euler_to_quaternion(r, p, y),
         [w, x, y, z] => {
             let n = (w * w + x * x + y * y + z * z).sqrt();
@@ -89,22 +85,44 @@ pub fn encode_tf(
             }
         }
         _ => [1.0, 0.0, 0.0, 0.0],
-    };
-    buf.clear();
-    buf.extend_from_slice(&[0, 1, 0, 0]);
-    buf.extend_from_slice(&1u32.to_le_bytes()); // one transform
-    buf.extend_from_slice(&((t_ns / 1_000_000_000) as i32).to_le_bytes());
-    buf.extend_from_slice(&((t_ns % 1_000_000_000) as u32).to_le_bytes());
-    put_string(buf, parent);
-    put_string(buf, child);
-    align(buf, 8);
-    for v in position.iter().chain(&[q[1], q[2], q[3], q[0]]) {
-        buf.extend_from_slice(&v.to_le_bytes());
     }
 }
 
-/// The scene at t = 0: a body, four arms and four rotor discs in frame `frame`.
-pub fn scene_json(frame: &str, arm: f64) -> String {
+/// Encodes one TFMessage into `buf` (cleared first) with one transform per frame of
+/// `frames`; `values` holds each frame's position (3) then attitude (3 or 4), frame
+/// after frame, as [`crate::passes::pose::PosePlan::indices`] orders them.
+pub fn encode_tf(buf: &mut Vec<u8>, t_ns: u64, frames: &[PoseFrame], values: &[f64]) {
+    buf.clear();
+    buf.extend_from_slice(&[0, 1, 0, 0]);
+    buf.extend_from_slice(&(frames.len() as u32).to_le_bytes());
+    let (sec, nsec) = ((t_ns / 1_000_000_000) as i32, (t_ns % 1_000_000_000) as u32);
+    let mut at = 0;
+    for f in frames {
+        let n = 3 + f.attitude.len();
+        let v = &values[at..at + n];
+        at += n;
+        let q = quaternion(&v[3..]);
+        align(buf, 4);
+        buf.extend_from_slice(&sec.to_le_bytes());
+        buf.extend_from_slice(&nsec.to_le_bytes());
+        put_string(buf, &f.parent);
+        put_string(buf, &f.frame);
+        align(buf, 8);
+        for x in v[..3].iter().chain(&[q[1], q[2], q[3], q[0]]) {
+            buf.extend_from_slice(&x.to_le_bytes());
+        }
+    }
+}
+
+/// The scene at t = 0: one entity per frame (id = the frame's name), each a body, four
+/// arms and four rotor discs locked to its frame.
+pub fn scene_json(frames: &[PoseFrame]) -> String {
+    let entities: Vec<String> = frames.iter().map(|f| entity_json(&f.frame, f.arm)).collect();
+    format!(r#"{{"deletions":[],"entities":[{}]}}"#, entities.join(","))
+}
+
+/// One quadrotor body in frame `frame`.
+fn entity_json(frame: &str, arm: f64) -> String {
     let pose = |x: f64, y: f64, z: f64, qz: f64, qw: f64| {
         format!(
             r#"{{"position":{{"x":{x},"y":{y},"z":{z}}},"orientation":{{"x":0,"y":0,"z":{qz},"w":{qw}}}}}"#
@@ -162,7 +180,7 @@ pub fn scene_json(frame: &str, arm: f64) -> String {
         })
         .collect();
     format!(
-        r#"{{"deletions":[],"entities":[{{"timestamp":{{"sec":0,"nsec":0}},"frame_id":"{frame}","id":"body","lifetime":{{"sec":0,"nsec":0}},"frame_locked":true,"metadata":[],"arrows":[],"cubes":[{}],"spheres":[],"cylinders":[{}],"lines":[],"triangles":[],"texts":[],"models":[]}}]}}"#,
+        r#"{{"timestamp":{{"sec":0,"nsec":0}},"frame_id":"{frame}","id":"{frame}","lifetime":{{"sec":0,"nsec":0}},"frame_locked":true,"metadata":[],"arrows":[],"cubes":[{}],"spheres":[],"cylinders":[{}],"lines":[],"triangles":[],"texts":[],"models":[]}}"#,
         cubes.join(","),
         rotors.join(",")
     )
@@ -181,19 +199,28 @@ mod tests {
         assert!((q[1] - 0.15f64.sin()).abs() < 1e-15);
     }
 
+    fn frame(name: &str, att: usize) -> PoseFrame {
+        PoseFrame {
+            frame: name.into(),
+            parent: "world".into(),
+            position: [0, 1, 2],
+            attitude: (3..3 + att).collect(),
+            arm: 0.225,
+        }
+    }
+
     #[test]
     fn tf_layout_follows_cdr_alignment() {
         let mut b = Vec::new();
         encode_tf(
             &mut b,
             1_500_000_000,
-            "world",
-            "base_link",
-            [1.0, 2.0, 3.0],
-            &[0.0, 0.0, 0.0],
+            &[frame("base_link", 3)],
+            &[1.0, 2.0, 3.0, 0.0, 0.0, 0.0],
         );
         // header 4, count 4, sec 4, nsec 4, "world\0" len 4 + 6, pad 2, "base_link\0"
         // len 4 + 10, pad to 8, then 7 doubles.
+        assert_eq!(&b[4..8], &1u32.to_le_bytes());
         assert_eq!(&b[8..12], &1i32.to_le_bytes());
         assert_eq!(&b[12..16], &500_000_000u32.to_le_bytes());
         assert_eq!(&b[16..20], &6u32.to_le_bytes());
@@ -201,6 +228,27 @@ mod tests {
         assert_eq!((trans - 4) % 8, 0);
         assert_eq!(&b[trans..trans + 8], &1.0f64.to_le_bytes());
         assert_eq!(&b[b.len() - 8..], &1.0f64.to_le_bytes(), "w last");
-        assert!(serde_yaml::from_str::<serde_yaml::Value>(&scene_json("base_link", 0.225)).is_ok());
+        let scene = scene_json(&[frame("base_link", 3)]);
+        assert!(serde_yaml::from_str::<serde_yaml::Value>(&scene).is_ok());
+    }
+
+    #[test]
+    fn many_frames_in_one_message() {
+        let mut b = Vec::new();
+        let frames = [frame("v_0", 3), frame("v_1", 4)];
+        let values = [1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 4.0, 5.0, 6.0, 1.0, 0.0, 0.0, 0.0];
+        encode_tf(&mut b, 0, &frames, &values);
+        assert_eq!(&b[4..8], &2u32.to_le_bytes());
+        // The second transform's translation x is 4.0, its rotation w (last) 1.0.
+        assert_eq!(&b[b.len() - 56..b.len() - 48], &4.0f64.to_le_bytes());
+        assert_eq!(&b[b.len() - 8..], &1.0f64.to_le_bytes());
+        let scene: serde_yaml::Value = serde_yaml::from_str(&scene_json(&frames)).unwrap();
+        let ids: Vec<&str> = scene["entities"]
+            .as_sequence()
+            .unwrap()
+            .iter()
+            .map(|e| e["frame_id"].as_str().unwrap())
+            .collect();
+        assert_eq!(ids, ["v_0", "v_1"]);
     }
 }

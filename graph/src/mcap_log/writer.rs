@@ -106,10 +106,10 @@ pub fn run_writer(
                         }
                         if let Some((p, _)) = layout.pose.as_ref().filter(|(p, _)| due(k, p.every))
                         {
-                            let n = 3 + p.attitude.len();
+                            let n = p.n_values();
                             let v = &batch.values[at..at + n];
                             at += n;
-                            encode_tf(&mut tf, t, &p.parent, &p.frame, [v[0], v[1], v[2]], &v[3..]);
+                            encode_tf(&mut tf, t, &p.frames, v);
                             let slot = layout.channels.len();
                             let seq = sequence[slot];
                             sequence[slot] = seq.wrapping_add(1);

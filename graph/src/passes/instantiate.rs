@@ -16,6 +16,7 @@ use crate::data_files::FileLoader;
 use crate::diag::{one_of, Diagnostic, Diagnostics};
 use crate::overrides::{Override, Target};
 use crate::passes::parse::{self, plain_types, serde_error, unknown_field, Role};
+use crate::passes::replicate;
 use crate::source::{FileId, Sources};
 use crate::spec::{BlockLog, Doc, Endpoint, LogSpec, PortDecl, SimSpec};
 
@@ -88,6 +89,8 @@ pub struct Instantiated {
     pub wires: Vec<RawWire>,
     /// Top-level parameters after overrides.
     pub params: Vec<(String, Value)>,
+    /// The count of every counted entry, by its path (`vehicle` for `vehicle_0` ..).
+    pub counts: HashMap<String, usize>,
 }
 
 fn key(s: &str) -> PathSeg {
@@ -119,6 +122,10 @@ struct Walker<'o> {
     /// Each subsystem file parsed once, however many times it is instantiated (parsing
     /// is a function of the text, which does not change during a compile).
     parsed: HashMap<FileId, Result<Rc<Doc>, Diagnostics>>,
+    /// The count of every counted entry, by its path (`vehicle`, `fleet_0.drone`).
+    counts: HashMap<String, usize>,
+    /// The expansion passed [`replicate::MAX_BLOCKS`]: stop building.
+    too_many: bool,
 }
 
 /// Runs the pass on the parsed diagram `doc`, building every block through a kind of
@@ -143,6 +150,8 @@ pub fn instantiate(
         loader: Arc::new(FileLoader::new()),
         canonical: HashMap::new(),
         parsed: HashMap::new(),
+        counts: HashMap::new(),
+        too_many: false,
     };
     let sim = w.apply_sim_overrides(
         doc.sim
@@ -171,6 +180,7 @@ pub fn instantiate(
         blocks,
         subs,
         wires,
+        counts,
         ..
     } = w;
     if errors.is_empty() {
@@ -184,6 +194,7 @@ pub fn instantiate(
                 subs,
                 wires,
                 params,
+                counts,
             }),
         )
     } else {
@@ -308,7 +319,8 @@ impl Walker<'_> {
         resolved
     }
 
-    /// Replaces every `$name` string in `v` by the variable's value.
+    /// Replaces every `$name` string in `v` by the variable's value, and computes every
+    /// other string with a `$` as a formula (see [`replicate::eval_formula`]).
     fn substitute(
         &mut self,
         v: &Value,
@@ -317,6 +329,21 @@ impl Walker<'_> {
         path: &mut Vec<PathSeg>,
     ) -> Value {
         match v {
+            Value::String(s) if s.contains('$') && !is_reference(s) => {
+                // A formula: `$index * 2.0`, `-$spacing * ($index - 2)`.
+                let lookup = |n: &str| vars.iter().find(|x| x.name == n).map(|x| &x.value);
+                match replicate::eval_formula(s, &lookup) {
+                    Ok(v) => v,
+                    Err(e) => {
+                        let d = Diagnostic::in_string(&self.sources, file, path, e.span, e.message);
+                        self.errors.push(match e.help {
+                            Some(h) => d.help(h),
+                            None => d,
+                        });
+                        v.clone()
+                    }
+                }
+            }
             Value::String(s) if s.starts_with('$') => {
                 let name = &s[1..];
                 match vars.iter().find(|x| x.name == name) {
@@ -331,7 +358,8 @@ impl Walker<'_> {
                             format!("unknown parameter `${name}`"),
                         )
                         .suggest(name, names.iter().copied())
-                        .note(format!("parameters in scope here: {}", one_of(&names)));
+                        .note(format!("parameters in scope here: {}", one_of(&names)))
+                        .note_if_some(replicate::out_of_scope_note(name).map(str::to_string));
                         self.errors.push(d);
                         v.clone()
                     }
@@ -403,18 +431,200 @@ impl Walker<'_> {
     }
 
     fn expand(&mut self, doc: &Doc, prefix: &str, vars: &[Var], stack: &mut Vec<PathBuf>) {
+        let counted = self.counts(doc, prefix, vars);
         for entry in &doc.blocks {
-            let path = format!("{prefix}{}", entry.id);
+            let base = format!("{prefix}{}", entry.id);
+            let Some(count) = counted.get(entry.id.as_str()) else {
+                self.expand_entry(doc, entry, base, None, vars, stack);
+                continue;
+            };
+            let Some(n) = *count else { continue };
+            // `$index` and `$count` first, so they shadow a file parameter of that name.
+            let mut inner: Vec<Var> = Vec::with_capacity(vars.len() + 2);
+            inner.push(Var {
+                name: "index".into(),
+                value: Value::Null,
+            });
+            inner.push(Var {
+                name: "count".into(),
+                value: Value::Number((n as u64).into()),
+            });
+            inner.extend(vars.iter().map(|v| Var {
+                name: v.name.clone(),
+                value: v.value.clone(),
+            }));
+            for i in 0..n {
+                if self.blocks.len() >= replicate::MAX_BLOCKS {
+                    let d = Diagnostic::at(
+                        &self.sources,
+                        doc.file,
+                        &[key("blocks"), PathSeg::Index(entry.index), key("count")],
+                        false,
+                        format!(
+                            "the diagram expands to more than {} blocks (2^21) at instance {i} \
+                             of `{base}`: a count is too large",
+                            replicate::MAX_BLOCKS
+                        ),
+                    );
+                    self.errors.push(d);
+                    self.too_many = true;
+                }
+                if self.too_many {
+                    return;
+                }
+                inner[0].value = Value::Number((i as u64).into());
+                let before = self.errors.len();
+                let path = replicate::instance_id(&base, i);
+                self.expand_entry(doc, entry, path, Some(&base), &inner, stack);
+                if self.errors.len() > before {
+                    // The other instances would repeat the same errors.
+                    break;
+                }
+            }
+        }
+        self.expand_wires(doc, prefix, vars, &counted);
+    }
+
+    /// The count of every counted entry of `doc`, by id (`None` where the count is an
+    /// error, reported here); also reports an instance id that another entry already has.
+    fn counts<'d>(
+        &mut self,
+        doc: &'d Doc,
+        prefix: &str,
+        vars: &[Var],
+    ) -> HashMap<&'d str, Option<usize>> {
+        let mut counted = HashMap::new();
+        let mut taken: HashMap<String, usize> = HashMap::new();
+        for entry in &doc.blocks {
+            if entry.count.is_none() {
+                taken.insert(entry.id.clone(), entry.index);
+            }
+        }
+        for entry in &doc.blocks {
+            let Some(raw) = &entry.count else { continue };
+            let cpath = vec![key("blocks"), PathSeg::Index(entry.index), key("count")];
+            let before = self.errors.len();
+            let v = self.substitute(raw, vars, doc.file, &mut cpath.clone());
+            let n = if self.errors.len() > before {
+                None
+            } else {
+                match replicate::resolve_count(&v) {
+                    Ok(n) => Some(n),
+                    Err(msg) => {
+                        let d = Diagnostic::at(&self.sources, doc.file, &cpath, false, msg)
+                            .note_if(
+                                raw != &v,
+                                format!("`{}` is {}", yaml_inline(raw), yaml_inline(&v)),
+                            );
+                        self.errors.push(d);
+                        None
+                    }
+                }
+            };
+            if let Some(n) = n {
+                for i in 0..n {
+                    let id = replicate::instance_id(&entry.id, i);
+                    if let Some(&other) = taken.get(&id) {
+                        let line = Diagnostic::at(
+                            &self.sources,
+                            doc.file,
+                            &[key("blocks"), PathSeg::Index(other), key("id")],
+                            false,
+                            "",
+                        )
+                        .pos
+                        .line;
+                        let d = Diagnostic::at(
+                            &self.sources,
+                            doc.file,
+                            &cpath,
+                            false,
+                            format!(
+                                "instance `{id}` of `{}` (count {n}) has the id of the block \
+                                 on line {line}",
+                                entry.id
+                            ),
+                        )
+                        .help("instances are named `id_0` .. `id_{N-1}`: rename one of them");
+                        self.errors.push(d);
+                        break;
+                    }
+                }
+                self.counts
+                    .insert(format!("{prefix}{}", entry.id), n);
+            }
+            counted.insert(entry.id.as_str(), n);
+        }
+        counted
+    }
+
+    /// The wires of `doc`'s connections, those over instances expanded.
+    fn expand_wires(
+        &mut self,
+        doc: &Doc,
+        prefix: &str,
+        vars: &[Var],
+        counted: &HashMap<&str, Option<usize>>,
+    ) {
+        let lookup = |n: &str| vars.iter().find(|x| x.name == n).map(|x| &x.value);
+        let cx = replicate::Entries {
+            counted,
+            lookup: &lookup,
+        };
+        for c in &doc.connections {
+            for dst in &c.dsts {
+                match replicate::expand_wire(&cx, &c.src, dst) {
+                    Ok(Some(pairs)) => {
+                        for (src, dst) in pairs {
+                            self.wires.push(RawWire {
+                                scope: prefix.to_string(),
+                                file: doc.file,
+                                conn: c.index,
+                                src,
+                                dst,
+                            });
+                        }
+                    }
+                    Ok(None) => {}
+                    Err((offset, len, msg, help)) => {
+                        let d = parse::conn_diag(&self.sources, doc.file, c.index, offset, len, msg);
+                        self.errors.push(match help {
+                            Some(h) => d.help(h),
+                            None => d,
+                        });
+                    }
+                }
+            }
+        }
+    }
+
+    /// Builds one entry (or one instance of a counted entry) as block or subsystem
+    /// `path`; `base` is the counted entry's own path, whose `--set` reaches every
+    /// instance (applied before the instance's own).
+    fn expand_entry(
+        &mut self,
+        doc: &Doc,
+        entry: &crate::spec::BlockEntry,
+        path: String,
+        base: Option<&str>,
+        vars: &[Var],
+        stack: &mut Vec<PathBuf>,
+    ) {
+        {
             let bpath = vec![key("blocks"), PathSeg::Index(entry.index)];
             let mut ppath = bpath.clone();
             ppath.push(key("params"));
             let errors_before = self.errors.len();
             let mut params = self.substitute(&entry.params, vars, doc.file, &mut ppath.clone());
             let kind = self.registry.find(&entry.kind).copied();
-            let overridden = self.block_overrides(&path, kind.as_ref(), &mut params);
+            let mut overridden = match base {
+                Some(b) => self.block_overrides(b, kind.as_ref(), &mut params),
+                None => Vec::new(),
+            };
+            overridden.extend(self.block_overrides(&path, kind.as_ref(), &mut params));
             if self.errors.len() > errors_before {
                 // An unresolved `$name` is already reported; building would only repeat it.
-                continue;
+                return;
             }
             if entry.kind == "subsystem" {
                 let overridden: Vec<(String, String)> = overridden
@@ -425,7 +635,7 @@ impl Walker<'_> {
                     })
                     .collect();
                 self.expand_subsystem(doc, entry, &path, params, &overridden, stack);
-                continue;
+                return;
             }
             let Some(kind) = kind else {
                 let names = self.registry.names();
@@ -442,7 +652,7 @@ impl Walker<'_> {
                 .note(format!("valid kinds: {}", names.join(", ")))
                 .help("`ferrolink blocks` lists every kind with its ports and parameters");
                 self.errors.push(d);
-                continue;
+                return;
             };
             let here = self.sources.get(doc.file);
             let cx = BuildContext {
@@ -571,17 +781,6 @@ impl Walker<'_> {
                     };
                     self.errors.push(d);
                 }
-            }
-        }
-        for c in &doc.connections {
-            for dst in &c.dsts {
-                self.wires.push(RawWire {
-                    scope: prefix.to_string(),
-                    file: doc.file,
-                    conn: c.index,
-                    src: c.src.clone(),
-                    dst: dst.clone(),
-                });
             }
         }
     }
@@ -767,6 +966,11 @@ fn sample_time_conflict(
         )),
         _ => None,
     }
+}
+
+/// `$name` alone: the parameter's value as it is (a list, a mapping, a string).
+fn is_reference(s: &str) -> bool {
+    s.strip_prefix('$').is_some_and(parse::is_ident)
 }
 
 fn display_path(including: &str, rel: &str) -> String {

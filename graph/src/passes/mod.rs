@@ -6,6 +6,8 @@ pub mod order;
 pub mod parse;
 pub mod plan;
 pub mod port_names;
+pub mod pose;
 pub mod rates;
+pub mod replicate;
 pub mod report;
 pub mod wire;

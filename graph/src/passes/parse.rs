@@ -13,8 +13,8 @@ use ferrolink_blocks::SampleTime;
 use crate::diag::{one_of, Diagnostic, Diagnostics};
 use crate::source::{FileId, Sources};
 use crate::spec::{
-    BlockEntry, BlockLog, ConnEntry, Doc, Endpoint, LogSpec, PortDecl, Selection, SignalSelection,
-    SimSpec,
+    BlockEntry, BlockLog, ConnEntry, Doc, Endpoint, InstanceIndex, LogSpec, PortDecl, PoseSpec,
+    Selection, SignalSelection, SimSpec,
 };
 
 /// What a file is for; decides which top-level keys it may have.
@@ -58,7 +58,7 @@ const TEST_KEYS: &[&str] = &[
     "report",
     "expect",
 ];
-const BLOCK_KEYS: &[&str] = &["id", "kind", "params", "sample_time", "file", "log"];
+const BLOCK_KEYS: &[&str] = &["id", "kind", "params", "sample_time", "file", "log", "count"];
 const LOG_KEYS: &[&str] = &["every", "signals", "pose"];
 
 fn key(s: &str) -> PathSeg {
@@ -563,6 +563,8 @@ fn parse_blocks(cx: &mut Ctx, v: Option<&Value>, role: Role) -> Vec<BlockEntry> 
             sample_time,
             file,
             log,
+            // Checked by the instantiate pass, after `$param` substitution.
+            count: m.get("count").cloned(),
         });
     }
     out
@@ -718,22 +720,56 @@ fn parse_endpoint(text: &str, from: usize, to: usize) -> Result<Endpoint, (usize
     if s.is_empty() {
         return fail("expected `block.port` here".into());
     }
-    let (name, sel) = match s.find('[') {
-        None => (s, None),
+    // The first `.` outside brackets ends the block part: `vehicle[$i*0.5].y[0]`.
+    let mut depth = 0i32;
+    let dot = s.char_indices().find_map(|(i, c)| {
+        match c {
+            '[' => depth += 1,
+            ']' => depth -= 1,
+            '.' if depth == 0 => return Some(i),
+            _ => {}
+        }
+        None
+    });
+    let Some(dot) = dot else {
+        return fail(format!("expected `block.port`, got `{s}`"));
+    };
+    let (bpart, ppart) = (&s[..dot], &s[dot + 1..]);
+    let (port, sel) = match ppart.find('[') {
+        None => (ppart, None),
         Some(b) => {
-            let Some(inner) = s[b..].strip_prefix('[').and_then(|r| r.strip_suffix(']')) else {
+            let Some(inner) = ppart[b..]
+                .strip_prefix('[')
+                .and_then(|r| r.strip_suffix(']'))
+            else {
                 return fail(format!(
                     "bad element selection in `{s}`: expected `[i]`, `[a..b]` or `[a..=b]`"
                 ));
             };
             match parse_selection(inner) {
-                Ok(sel) => (&s[..b], Some(sel)),
+                Ok(sel) => (&ppart[..b], Some(sel)),
                 Err(msg) => return fail(msg),
             }
         }
     };
-    let Some((block, port)) = name.split_once('.') else {
-        return fail(format!("expected `block.port`, got `{s}`"));
+    let (block, instance) = match bpart.find('[') {
+        None => (bpart, None),
+        Some(b) => {
+            let Some(inner) = bpart[b..]
+                .strip_prefix('[')
+                .and_then(|r| r.strip_suffix(']'))
+            else {
+                return fail(format!(
+                    "bad instance index in `{s}`: expected `block[k].port`, `block[*].port` or \
+                     `block[$i - 1].port`"
+                ));
+            };
+            let at = offset + b + 1;
+            match parse_instance(inner, at) {
+                Ok(ix) => (&bpart[..b], Some(ix)),
+                Err((o, l, msg)) => return Err((o, l, msg)),
+            }
+        }
     };
     if !is_ident(block) || !is_ident(port) {
         return fail(format!(
@@ -742,11 +778,46 @@ fn parse_endpoint(text: &str, from: usize, to: usize) -> Result<Endpoint, (usize
     }
     Ok(Endpoint {
         block: block.into(),
+        instance,
         port: port.into(),
         sel,
         offset,
         len: s.len(),
     })
+}
+
+/// Parses the instance index between the brackets after a block id (`inner`, found at
+/// character `at` of the connection): `*`, a whole number, or a formula with `$`.
+fn parse_instance(inner: &str, at: usize) -> Result<InstanceIndex, (usize, usize, String)> {
+    let lead = inner.len() - inner.trim_start().len();
+    let t = inner.trim();
+    let (at, len) = (at + lead, t.len().max(1));
+    if t == "*" {
+        return Ok(InstanceIndex::All);
+    }
+    if !t.is_empty() && t.bytes().all(|b| b.is_ascii_digit()) {
+        return t.parse().map(InstanceIndex::Fixed).map_err(|_| {
+            (
+                at,
+                len,
+                format!("instance {t} is too large: no entry has that many instances"),
+            )
+        });
+    }
+    if t.contains('$') {
+        return Ok(InstanceIndex::Expr {
+            text: t.to_string(),
+            offset: at,
+        });
+    }
+    Err((
+        at,
+        len,
+        format!(
+            "bad instance index `[{t}]`: expected a number `[3]`, every instance `[*]`, or a \
+             formula of the wire's index `$i` such as `[$i - 1]`"
+        ),
+    ))
 }
 
 /// Parses the inside of an element selection, `i`, `a..b` (a < b) or `a..=b`; the error
@@ -823,15 +894,26 @@ fn parse_log(cx: &mut Ctx, v: Option<&Value>) -> LogSpec {
         }
     }
     if let Some(p) = m.get("pose") {
-        log.pose = cx.typed(p, &[key("log"), key("pose")], "`log.pose`");
-        if let Some(pose) = &log.pose {
-            if !(pose.arm.is_finite() && pose.arm > 0.0) || pose.every == Some(0) {
-                cx.err(
-                    &[key("log"), key("pose")],
-                    false,
-                    "`log.pose` needs `arm` > 0 m and `every` >= 1",
-                );
+        // One mapping, or a list of them (each may stand for many frames with `[*]`).
+        let items: Vec<(Vec<PathSeg>, &Value)> = match p {
+            Value::Sequence(items) => {
+                log.pose_list = true;
+                items
+                    .iter()
+                    .enumerate()
+                    .map(|(i, it)| (vec![key("log"), key("pose"), PathSeg::Index(i)], it))
+                    .collect()
             }
+            other => vec![(vec![key("log"), key("pose")], other)],
+        };
+        for (path, item) in items {
+            let Some(pose) = cx.typed::<PoseSpec>(item, &path, "`log.pose`") else {
+                continue;
+            };
+            if !(pose.arm.is_finite() && pose.arm > 0.0) || pose.every == Some(0) {
+                cx.err(&path, false, "`log.pose` needs `arm` > 0 m and `every` >= 1");
+            }
+            log.pose.push(pose);
         }
     }
     match m.get("signals") {

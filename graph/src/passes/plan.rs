@@ -75,22 +75,7 @@ pub struct SubsystemInfo {
     pub params: Vec<(String, serde_yaml::Value)>,
 }
 
-/// The resolved `log.pose`: signal-buffer indices of the position and attitude.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PosePlan {
-    /// x, y, z.
-    pub position: [usize; 3],
-    /// roll, pitch, yaw, or a quaternion w, x, y, z.
-    pub attitude: Vec<usize>,
-    /// Child frame.
-    pub frame: String,
-    /// Parent frame.
-    pub parent: String,
-    /// Every N-th step.
-    pub every: u64,
-    /// Arm length of the drawn body, m.
-    pub arm: f64,
-}
+pub use crate::passes::pose::{PoseFrame, PosePlan};
 
 /// The compiled diagram.
 pub struct Plan {
@@ -312,11 +297,7 @@ pub fn plan(
     let mut log_off = Vec::with_capacity(w.blocks.len());
     let mut errors = Vec::new();
     let selection = log_selection(&sources, &w, &mut errors);
-    let pose = w
-        .log
-        .pose
-        .as_ref()
-        .and_then(|p| resolve_pose(&sources, &w, &port_start, p, &mut errors));
+    let pose = crate::passes::pose::resolve(&sources, &w, &port_start, &mut errors);
     let default_every = w
         .log
         .every
@@ -480,79 +461,6 @@ fn log_selection(
             sel
         }
     }
-}
-
-fn resolve_pose(
-    sources: &Sources,
-    w: &Wired,
-    port_start: &[Vec<usize>],
-    spec: &crate::spec::PoseSpec,
-    errors: &mut Vec<Diagnostic>,
-) -> Option<PosePlan> {
-    let mut find = |field: &str, text: &str, widths: &[usize]| -> Option<Vec<usize>> {
-        let path = [
-            PathSeg::Key("log".into()),
-            PathSeg::Key("pose".into()),
-            PathSeg::Key(field.into()),
-        ];
-        let fail = |msg: String| Diagnostic::at(sources, FileId(0), &path, false, msg);
-        let ep = match crate::passes::parse::parse_signal(text) {
-            Ok(ep) => ep,
-            Err((_, _, msg)) => {
-                errors.push(fail(msg));
-                return None;
-            }
-        };
-        let full = format!("{}.{}", ep.block, ep.port);
-        let found = w.blocks.iter().enumerate().find_map(|(b, inst)| {
-            let (bp, port) = full.rsplit_once('.')?;
-            (inst.path == bp).then(|| inst.block.spec().output_index(port).map(|p| (b, p)))?
-        });
-        let Some((b, p)) = found else {
-            let names: Vec<String> = w
-                .blocks
-                .iter()
-                .flat_map(|b| {
-                    b.block
-                        .spec()
-                        .outputs()
-                        .iter()
-                        .map(move |p| format!("{}.{}", b.path, p.name))
-                })
-                .collect();
-            errors.push(
-                fail(format!("no output `{full}` for `{field}`"))
-                    .suggest(&full, names.iter().map(String::as_str)),
-            );
-            return None;
-        };
-        let width = w.blocks[b].block.spec().outputs()[p].width;
-        let (a, z) = ep.sel.map_or((0, width), |s| (s.start, s.end));
-        if z > width || !widths.contains(&(z - a)) {
-            let want: Vec<String> = widths.iter().map(|n| n.to_string()).collect();
-            errors.push(fail(format!(
-                "`{field}` must select {} elements, `{text}` selects {} (the port has {width})",
-                want.join(" or "),
-                z.saturating_sub(a)
-            )));
-            return None;
-        }
-        Some((a..z).map(|e| port_start[b][p] + e).collect())
-    };
-    let position = find("position", &spec.position, &[3]);
-    let attitude = find("attitude", &spec.attitude, &[3, 4]);
-    let (position, attitude) = (position?, attitude?);
-    Some(PosePlan {
-        position: [position[0], position[1], position[2]],
-        attitude,
-        frame: spec.frame.clone(),
-        parent: spec.parent.clone(),
-        every: spec
-            .every
-            .or(w.log.every)
-            .unwrap_or_else(|| crate::spec::default_log_every(w.sim.dt)),
-        arm: spec.arm,
-    })
 }
 
 #[cfg(test)]

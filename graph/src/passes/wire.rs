@@ -83,6 +83,8 @@ pub struct Wired {
     pub graph: StableDiGraph<usize, PortWire>,
     /// Node of each block in `graph`.
     pub nodes: Vec<NodeIndex>,
+    /// The count of every counted entry, by its path (for `log.pose` with `[*]`).
+    pub counts: HashMap<String, usize>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -150,6 +152,7 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
         subs,
         wires,
         params,
+        counts,
     } = inst;
     let mut errors = Vec::new();
     let mut names: HashMap<&str, Node> = HashMap::new();
@@ -442,6 +445,7 @@ pub fn wire(sources: &Sources, inst: Instantiated) -> Result<Wired, Diagnostics>
         sub_outputs,
         graph,
         nodes,
+        counts,
     })
 }
 
