@@ -13,10 +13,13 @@
 # publishes one /tf frame per vehicle (`leader`, `follower_0` .. `follower_24`) and a
 # body drawn for each: open it in Foxglove's 3D panel.
 #
-# Measured on this 2-core machine, one run each, release build, 26 vehicles, 703 blocks:
-#   ferrolink check diagrams/swarm_formation.yaml                    MEASURE_CHECK
-#   ferrolink run diagrams/swarm_formation.yaml (60 s flight)         MEASURE_RUN
-#   ferrolink run diagrams/swarm_formation.yaml --out swarm.mcap      MEASURE_OUT
+# Measured on this 2-core machine (shared, load average 12), one run each, release build,
+# 26 vehicles = 675 blocks, 676 states, 60 s at 1 kHz (wall time, CPU time of the user):
+#   ferrolink check diagrams/swarm_formation.yaml                  0.03 s
+#   ferrolink run diagrams/swarm_formation.yaml                    8.8 s  (3.4 s CPU)
+#   ferrolink run diagrams/swarm_formation.yaml --out swarm.mcap   10.4 s (3.9 s CPU), 1.18x
+#     the log: 312 052 messages, 87 MB; at t = 60 s every follower is within 0.08 m of
+#     its slot (x, y) around the leader.
 #
 #   cargo run --release -p ferrolink-tools -- run diagrams/swarm_formation.yaml --out swarm.mcap
 version: 1

@@ -12,7 +12,11 @@ use ferrolink::graph::{RunOptions, Simulator, Status};
 use crate::common::{plan, plan_file, root, run, series};
 
 /// The last value of a recorded signal element.
-fn last(p: &ferrolink::graph::Plan, rec: &ferrolink::graph::recorder::MemoryRecorder, name: &str) -> f64 {
+fn last(
+    p: &ferrolink::graph::Plan,
+    rec: &ferrolink::graph::recorder::MemoryRecorder,
+    name: &str,
+) -> f64 {
     series(p, rec, name).last().expect("a recorded step").1
 }
 
@@ -47,7 +51,10 @@ fn a_count_makes_named_instances_with_their_own_parameters() {
         assert!((y - i as f64).abs() < 1e-9, "lag_{i}.y = {y}");
         // Gain $index + $count, fed by lag_i one to one.
         let z = last(&p, &rec, &format!("scaled_{i}.y"));
-        assert!((z - (i as f64) * (i as f64 + 4.0)).abs() < 1e-8, "scaled_{i}.y = {z}");
+        assert!(
+            (z - (i as f64) * (i as f64 + 4.0)).abs() < 1e-8,
+            "scaled_{i}.y = {z}"
+        );
     }
     assert!(p.block_index("lag").is_none() && p.block_index("lag_4").is_none());
 }
@@ -63,8 +70,15 @@ fn set_reaches_one_instance_or_all_of_them() {
     assert!((last(&p, &rec, "lag_3.y") - 3.0).abs() < 1e-9);
     // tau 0.1 everywhere: at t = 0.3 s (3 tau) lag_1 is at 1 - e^-3 of its gain 1.
     let s = series(&p, &rec, "lag_1.y");
-    let (_, y) = s.iter().find(|(t, _)| (*t - 0.3).abs() < 1e-9).copied().unwrap();
-    assert!((y - (1.0 - (-3.0f64).exp())).abs() < 2e-3, "lag_1.y(0.3) = {y}");
+    let (_, y) = s
+        .iter()
+        .find(|(t, _)| (*t - 0.3).abs() < 1e-9)
+        .copied()
+        .unwrap();
+    assert!(
+        (y - (1.0 - (-3.0f64).exp())).abs() < 2e-3,
+        "lag_1.y(0.3) = {y}"
+    );
 }
 
 #[test]

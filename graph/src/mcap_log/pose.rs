@@ -117,7 +117,10 @@ pub fn encode_tf(buf: &mut Vec<u8>, t_ns: u64, frames: &[PoseFrame], values: &[f
 /// The scene at t = 0: one entity per frame (id = the frame's name), each a body, four
 /// arms and four rotor discs locked to its frame.
 pub fn scene_json(frames: &[PoseFrame]) -> String {
-    let entities: Vec<String> = frames.iter().map(|f| entity_json(&f.frame, f.arm)).collect();
+    let entities: Vec<String> = frames
+        .iter()
+        .map(|f| entity_json(&f.frame, f.arm))
+        .collect();
     format!(r#"{{"deletions":[],"entities":[{}]}}"#, entities.join(","))
 }
 
@@ -236,7 +239,9 @@ mod tests {
     fn many_frames_in_one_message() {
         let mut b = Vec::new();
         let frames = [frame("v_0", 3), frame("v_1", 4)];
-        let values = [1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 4.0, 5.0, 6.0, 1.0, 0.0, 0.0, 0.0];
+        let values = [
+            1.0, 2.0, 3.0, 0.0, 0.0, 0.0, 4.0, 5.0, 6.0, 1.0, 0.0, 0.0, 0.0,
+        ];
         encode_tf(&mut b, 0, &frames, &values);
         assert_eq!(&b[4..8], &2u32.to_le_bytes());
         // The second transform's translation x is 4.0, its rotation w (last) 1.0.

@@ -550,8 +550,7 @@ impl Walker<'_> {
                         break;
                     }
                 }
-                self.counts
-                    .insert(format!("{prefix}{}", entry.id), n);
+                self.counts.insert(format!("{prefix}{}", entry.id), n);
             }
             counted.insert(entry.id.as_str(), n);
         }
@@ -587,7 +586,8 @@ impl Walker<'_> {
                     }
                     Ok(None) => {}
                     Err((offset, len, msg, help)) => {
-                        let d = parse::conn_diag(&self.sources, doc.file, c.index, offset, len, msg);
+                        let d =
+                            parse::conn_diag(&self.sources, doc.file, c.index, offset, len, msg);
                         self.errors.push(match help {
                             Some(h) => d.help(h),
                             None => d,

@@ -58,7 +58,15 @@ const TEST_KEYS: &[&str] = &[
     "report",
     "expect",
 ];
-const BLOCK_KEYS: &[&str] = &["id", "kind", "params", "sample_time", "file", "log", "count"];
+const BLOCK_KEYS: &[&str] = &[
+    "id",
+    "kind",
+    "params",
+    "sample_time",
+    "file",
+    "log",
+    "count",
+];
 const LOG_KEYS: &[&str] = &["every", "signals", "pose"];
 
 fn key(s: &str) -> PathSeg {
@@ -911,7 +919,11 @@ fn parse_log(cx: &mut Ctx, v: Option<&Value>) -> LogSpec {
                 continue;
             };
             if !(pose.arm.is_finite() && pose.arm > 0.0) || pose.every == Some(0) {
-                cx.err(&path, false, "`log.pose` needs `arm` > 0 m and `every` >= 1");
+                cx.err(
+                    &path,
+                    false,
+                    "`log.pose` needs `arm` > 0 m and `every` >= 1",
+                );
             }
             log.pose.push(pose);
         }

@@ -77,7 +77,10 @@ impl Names<'_> {
         } else if let Some(&s) = self.subs.get(sp.block.as_str()) {
             let sub = &self.w.subs[s];
             let Some(o) = sub.outports.iter().position(|p| p.name == sp.port) else {
-                return Err(format!("subsystem `{}` has no outport `{}`", sp.block, sp.port));
+                return Err(format!(
+                    "subsystem `{}` has no outport `{}`",
+                    sp.block, sp.port
+                ));
             };
             self.w.sub_outputs[s][o]
                 .iter()

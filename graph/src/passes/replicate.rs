@@ -170,7 +170,15 @@ fn compile_formula<'v>(
                 },
                 None => {
                     let mut e = FormulaError::new(span, format!("unknown parameter `${name}`"));
-                    e.help = out_of_scope_note(name).map(str::to_string);
+                    e.help = match out_of_scope_note(name) {
+                        Some(note) => Some(note.to_string()),
+                        None if wire => Some(
+                            "in an instance index, `$i` is the wire's index; other names are \
+                             the file's number parameters"
+                                .into(),
+                        ),
+                        None => None,
+                    };
                     return Err(e);
                 }
             }
@@ -182,18 +190,26 @@ fn compile_formula<'v>(
     }
     let mangled = src.replace('$', "_");
     let unmangle = |s: String| {
-        declared.iter().fold(s, |s, n| {
-            s.replace(&format!("`_{n}`"), &format!("`${n}`"))
-        })
+        declared
+            .iter()
+            .fold(s, |s, n| s.replace(&format!("`_{n}`"), &format!("`${n}`")))
     };
     let program = compile(&mangled, &scope).map_err(|e| {
-        let bare = e.message.starts_with("unknown name");
+        // A bare name: the language's help would list the mangled `_name`s.
+        let help = if e.message.starts_with("unknown name") {
+            let name = src.get(e.span.clone()).unwrap_or_default();
+            Some(if lookup(name).is_some() {
+                format!("write `${name}`: parameters in a formula are written with `$`")
+            } else {
+                "parameters in a formula are written with `$`, e.g. `$index`".to_string()
+            })
+        } else {
+            e.help.map(unmangle)
+        };
         FormulaError {
             span: e.span,
             message: unmangle(e.message),
-            help: e.help.map(unmangle).or_else(|| {
-                bare.then(|| "parameters in a formula are written with `$`, e.g. `$index`".into())
-            }),
+            help,
         }
     })?;
     if program.reads_time() {
@@ -227,7 +243,10 @@ pub fn eval_formula<'v>(
     let p = compile_formula(src, lookup, false)?;
     let x = p.eval(&[], &[], 0.0);
     number(x).ok_or_else(|| {
-        FormulaError::new(0..src.len(), format!("the formula gives {x}, not a finite number"))
+        FormulaError::new(
+            0..src.len(),
+            format!("the formula gives {x}, not a finite number"),
+        )
     })
 }
 
@@ -259,18 +278,18 @@ enum Side {
 }
 
 /// What a file's connections need to know about its entries.
-pub struct Entries<'a> {
+pub struct Entries<'a, 'v> {
     /// The count of every counted entry, by id (`None`: its count was an error, already
     /// reported; its connections are dropped quietly).
     pub counted: &'a HashMap<&'a str, Option<usize>>,
     /// The file's parameters, for formulas.
-    pub lookup: &'a dyn Fn(&str) -> Option<&'a Value>,
+    pub lookup: &'a dyn Fn(&str) -> Option<&'v Value>,
 }
 
 /// Expands the wire `src -> dst` over instances into plain endpoints (ids rewritten to
 /// `id_k`, no instance index). `Ok(None)`: it names an entry whose count failed.
 pub fn expand_wire(
-    cx: &Entries,
+    cx: &Entries<'_, '_>,
     src: &Endpoint,
     dst: &Endpoint,
 ) -> Result<Option<Vec<(Endpoint, Endpoint)>>, WireError> {
@@ -295,7 +314,11 @@ pub fn expand_wire(
     };
     let Some((lead, n)) = over else {
         // Fixed instances only: one wire.
-        return Ok(Some(vec![(at(src, &s, 0), at(dst, &d, 0))]));
+        let (a, b) = (pick(src, &s, 0)?, pick(dst, &d, 0)?);
+        return Ok(Some(vec![(
+            at(src, &s, a.unwrap_or(0)),
+            at(dst, &d, b.unwrap_or(0)),
+        )]));
     };
     for (ep, sd) in [(src, &s), (dst, &d)] {
         if matches!(sd, Side::Each) && count_of(ep) != n {
@@ -373,7 +396,7 @@ fn pick(ep: &Endpoint, s: &Side, i: usize) -> Result<Option<usize>, WireError> {
 }
 
 /// Resolves one side; `Ok(None)` when its entry's count failed.
-fn side(cx: &Entries, ep: &Endpoint) -> Result<Option<Side>, WireError> {
+fn side(cx: &Entries<'_, '_>, ep: &Endpoint) -> Result<Option<Side>, WireError> {
     let counted = cx.counted.get(ep.block.as_str());
     let Some(ix) = &ep.instance else {
         return match counted {
@@ -482,7 +505,10 @@ mod tests {
             Value::Number(0.5.into())
         );
         let e = eval_formula("$index * $nope", &vars).unwrap_err();
-        assert_eq!((e.span, e.message.as_str()), (9..14, "unknown parameter `$nope`"));
+        assert_eq!(
+            (e.span, e.message.as_str()),
+            (9..14, "unknown parameter `$nope`")
+        );
         let e = eval_formula("$xs + 1", &vars).unwrap_err();
         assert!(e.message.contains("is a list"), "{}", e.message);
         let e = eval_formula("index + 1", &vars).unwrap_err();
@@ -500,9 +526,11 @@ mod tests {
         assert!(resolve_count(&Value::Number((-3).into()))
             .unwrap_err()
             .contains("negative"));
-        assert!(resolve_count(&Value::Number(((MAX_COUNT + 1) as u64).into()))
-            .unwrap_err()
-            .contains("too large"));
+        assert!(
+            resolve_count(&Value::Number(((MAX_COUNT + 1) as u64).into()))
+                .unwrap_err()
+                .contains("too large")
+        );
         assert!(resolve_count(&Value::Number(2.5.into())).is_err());
         assert!(resolve_count(&Value::String("x".into())).is_err());
     }
@@ -540,6 +568,10 @@ mod tests {
         );
         assert_eq!(
             wires("f[$index].y -> g.u", &[("f", 3)]).unwrap(),
+            ["f_2.y -> g.u"]
+        );
+        assert_eq!(
+            wires("f[2].y -> g.u", &[("f", 3)]).unwrap(),
             ["f_2.y -> g.u"]
         );
         assert_eq!(wires("a.y -> b.u", &[]).unwrap(), ["a.y -> b.u"]);
