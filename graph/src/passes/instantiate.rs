@@ -494,6 +494,10 @@ impl Walker<'_> {
         vars: &[Var],
     ) -> HashMap<&'d str, Option<usize>> {
         let mut counted = HashMap::new();
+        if doc.blocks.iter().all(|e| e.count.is_none()) {
+            // The common case: nothing to count, no table of ids to build.
+            return counted;
+        }
         let mut taken: HashMap<String, usize> = HashMap::new();
         for entry in &doc.blocks {
             if entry.count.is_none() {
