@@ -82,6 +82,19 @@ fn set_reaches_one_instance_or_all_of_them() {
 }
 
 #[test]
+fn a_set_value_may_be_a_formula_of_the_instance() {
+    let text = LAGS.replace("$count_of_lags", "4");
+    let set = parse_overrides(&["lag.gain=10 - $index".into()]).unwrap();
+    let p = compile_str(&text, "test.yaml", &root().join("tests/fixtures"), &set)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let (_, rec) = run(&p);
+    for i in 0..4 {
+        let y = last(&p, &rec, &format!("lag_{i}.y"));
+        assert!((y - (10.0 - i as f64)).abs() < 1e-9, "lag_{i}.y = {y}");
+    }
+}
+
+#[test]
 fn a_chain_wires_each_instance_to_the_one_before() {
     // stage_0 gets the source; stage_i the output of stage_{i-1}: gains multiply.
     let text = r#"

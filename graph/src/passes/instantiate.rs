@@ -626,6 +626,7 @@ impl Walker<'_> {
                 None => Vec::new(),
             };
             overridden.extend(self.block_overrides(&path, kind.as_ref(), &mut params));
+            self.substitute_overrides(&overridden, &mut params, vars, doc.file);
             if self.errors.len() > errors_before {
                 // An unresolved `$name` is already reported; building would only repeat it.
                 return;
@@ -928,6 +929,36 @@ impl Walker<'_> {
         stack.pop();
     }
 
+    /// Computes the `$` references and formulas of `--set` values with the entry's
+    /// variables (so `--set follower.t_step='5 + $index'` differs per instance); an
+    /// error is reported on the command line, at the argument.
+    fn substitute_overrides(
+        &mut self,
+        applied: &[(Vec<PathSeg>, String)],
+        params: &mut Value,
+        vars: &[Var],
+        file: FileId,
+    ) {
+        for (p, arg) in applied {
+            let slot = p.iter().try_fold(&mut *params, |v, seg| match seg {
+                PathSeg::Key(k) => v.get_mut(k.as_str()),
+                PathSeg::Index(i) => v.get_mut(*i),
+            });
+            let Some(slot) = slot else { continue };
+            if !has_dollar(slot) {
+                continue;
+            }
+            let before = self.errors.len();
+            let value = self.substitute(slot, vars, file, &mut Vec::new());
+            for d in &mut self.errors[before..] {
+                let mut c = Diagnostic::on_command_line(arg, d.message.clone());
+                c.notes = std::mem::take(&mut d.notes);
+                *d = c;
+            }
+            *slot = value;
+        }
+    }
+
     fn report_unused_overrides(&mut self) {
         for (i, o) in self.overrides.iter().enumerate() {
             if self.used[i] {
@@ -969,6 +1000,16 @@ fn sample_time_conflict(
             "`{kind}` does not take a `sample_time` (it is {st})"
         )),
         _ => None,
+    }
+}
+
+/// Whether `v` holds a string with a `$` anywhere.
+fn has_dollar(v: &Value) -> bool {
+    match v {
+        Value::String(s) => s.contains('$'),
+        Value::Sequence(items) => items.iter().any(has_dollar),
+        Value::Mapping(m) => m.values().any(has_dollar),
+        _ => false,
     }
 }
 
