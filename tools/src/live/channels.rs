@@ -62,7 +62,7 @@ impl LiveLayout {
                 });
                 (
                     Some((p.clone(), next)),
-                    Some(scene_json(&p.frame, p.arm).into_bytes()),
+                    Some(scene_json(&p.frames).into_bytes()),
                 )
             }
         };
@@ -81,11 +81,7 @@ impl LiveLayout {
     /// The most values one step carries (step 0, where every rate is due).
     pub fn max_values_per_step(&self) -> usize {
         let ch: usize = self.writer.channels.iter().map(|(c, _)| c.n_values()).sum();
-        ch + self
-            .writer
-            .pose
-            .as_ref()
-            .map_or(0, |(p, _)| 3 + p.attitude.len())
+        ch + self.writer.pose.as_ref().map_or(0, |(p, _)| p.n_values())
     }
 
     /// The channel metadata of the log (labels, units, kinds), for the `serverInfo`

@@ -339,19 +339,12 @@ impl Server {
             publish(&mut self.clients, u32::from(*id), t, &self.latest[slot]);
         }
         if let Some((p, id)) = writer.pose.as_ref().filter(|(p, _)| due(k, p.every)) {
-            let n = 3 + p.attitude.len();
+            let n = p.n_values();
             if let Some(v) = frame.values.get(at..at + n) {
                 let slot = writer.channels.len();
                 let entry = self.latest[slot].get_or_insert_with(|| (t, Vec::new()));
                 entry.0 = t;
-                encode_tf(
-                    &mut entry.1,
-                    t,
-                    &p.parent,
-                    &p.frame,
-                    [v[0], v[1], v[2]],
-                    &v[3..],
-                );
+                encode_tf(&mut entry.1, t, &p.frames, v);
                 publish(&mut self.clients, u32::from(*id), t, &self.latest[slot]);
             }
         }
