@@ -1,6 +1,8 @@
 //! `ferrolink linearize FILE --input U... --output Y... [--at T] [--open WIRE...]
-//! [--out FILE] [--bode DIR]`: the linear model of a diagram about its state at time T
-//! of a run, its poles, a SISO channel's zeros, gains, Bode plot and margins.
+//! [--out FILE] [--bode DIR] [--trim [--trim-free STATE...] [--trim-fix STATE...]
+//! [--trim-input BLOCK.PORT...]]`: the linear model of a diagram about its state at
+//! time T of a run (or about the trim found from there), its poles, a SISO channel's
+//! zeros, gains, Bode plot and margins.
 
 use std::path::{Path, PathBuf};
 
@@ -8,6 +10,7 @@ use nalgebra::{Complex, DMatrix};
 use serde::Serialize;
 
 use crate::linearize::analysis::{self, Margins, C64};
+use crate::linearize::trim::{self, Trim, TrimRequest};
 use crate::linearize::{self, Linear, Request};
 use crate::report::format::num;
 
@@ -25,6 +28,35 @@ pub struct Args {
     pub out: Option<PathBuf>,
     /// Folder for bode.png and margins.json.
     pub bode: Option<PathBuf>,
+    /// `--trim` and its options.
+    pub trim: TrimArgs,
+}
+
+/// `--trim` and its options, as clap arguments of `linearize`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct TrimArgs {
+    /// Linearise about a trim instead of the state at T: the continuous states (and
+    /// --trim-input injections) where every state derivative not freed by --trim-free
+    /// vanishes, by damped Gauss-Newton from the state at T.
+    #[arg(long)]
+    pub trim: bool,
+    /// A state whose derivative need not vanish: `block` (all its states) or
+    /// `block[i]`, as the state names print. Repeatable.
+    #[arg(long = "trim-free", value_name = "STATE", requires = "trim")]
+    pub trim_free: Vec<String>,
+    /// A state held at its value at T (not solved for). Repeatable.
+    #[arg(long = "trim-fix", value_name = "STATE", requires = "trim")]
+    pub trim_fix: Vec<String>,
+    /// An input port given an unknown constant injection that the trim solves for,
+    /// `block.port` or `block.port[i]`. Repeatable.
+    #[arg(long = "trim-input", value_name = "BLOCK.PORT", requires = "trim")]
+    pub trim_inputs: Vec<String>,
+    /// The largest derivative accepted at the trim, in state units per second.
+    #[arg(long = "trim-tol", value_name = "TOL", default_value_t = trim::DEFAULT_TOL, requires = "trim")]
+    pub trim_tol: f64,
+    /// The most Gauss-Newton iterations.
+    #[arg(long = "trim-iter", value_name = "N", default_value_t = trim::DEFAULT_ITER, requires = "trim")]
+    pub trim_iter: usize,
 }
 
 /// The model as written by `--out`.
@@ -47,6 +79,23 @@ struct Model<'a> {
     siso: Option<SisoOut>,
     #[serde(skip_serializing_if = "Option::is_none")]
     open_loop: Option<&'a str>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    trim: Option<TrimOut>,
+}
+
+/// The trim as written by `--out`.
+#[derive(Serialize)]
+struct TrimOut {
+    iterations: usize,
+    residual: f64,
+    tolerance: f64,
+    /// The state at the trim, in the order of `states`.
+    x: Vec<f64>,
+    /// The derivative there (zero to the tolerance except at freed states).
+    x_dot: Vec<f64>,
+    /// The trim injections by element.
+    inputs: Vec<(String, f64)>,
+    freed: Vec<String>,
 }
 
 #[derive(Serialize)]
@@ -78,13 +127,39 @@ pub fn linearize(args: Args) -> u8 {
         Ok(p) => p,
         Err(c) => return c,
     };
-    let op = match linearize::operating_point(&plan) {
+    let mut op = match linearize::operating_point(&plan) {
         Ok(op) => op,
         Err(e) => {
             eprintln!("error: {e}");
             return crate::SIM_FAILED;
         }
     };
+    let mut trimmed = None;
+    if args.trim.trim {
+        let req = TrimRequest {
+            free: args.trim.trim_free.clone(),
+            fix: args.trim.trim_fix.clone(),
+            inputs: args.trim.trim_inputs.clone(),
+            tol: args.trim.trim_tol,
+            max_iter: args.trim.trim_iter,
+        };
+        match trim::trim(&plan, &op, &req) {
+            Ok(t) => {
+                print_trim(&args.file, &plan, &t, req.tol);
+                op = t.point.clone();
+                trimmed = Some(t);
+            }
+            Err(e) => {
+                for line in e.message().lines() {
+                    eprintln!("error: {line}");
+                }
+                return match e {
+                    trim::TrimError::Argument(_) => crate::DIAGRAM_ERROR,
+                    trim::TrimError::Failed(_) => crate::SIM_FAILED,
+                };
+            }
+        }
+    }
     let lin = match linearize::linearize(&plan, op, &args.request) {
         Ok(l) => l,
         Err(e) => {
@@ -115,6 +190,15 @@ pub fn linearize(args: Args) -> u8 {
                 dc_gain: s.dc_gain,
             }),
             open_loop: lin.loop_wire.as_deref(),
+            trim: trimmed.as_ref().map(|t| TrimOut {
+                iterations: t.iterations,
+                residual: t.residual,
+                tolerance: args.trim.trim_tol,
+                x: t.point.xc.clone(),
+                x_dot: t.derivatives.clone(),
+                inputs: t.inputs.iter().map(|(e, v)| (e.name.clone(), *v)).collect(),
+                freed: t.freed.clone(),
+            }),
         };
         let text = if out.extension().is_some_and(|e| e == "json") {
             serde_json::to_string_pretty(&model).map_err(|e| e.to_string())
@@ -187,6 +271,38 @@ fn write_bode(dir: &Path, lin: &Linear, s: &analysis::Siso) -> Result<(), String
     Ok(())
 }
 
+fn print_trim(file: &Path, plan: &ferrolink_graph::Plan, t: &Trim, tol: f64) {
+    println!(
+        "{}: trimmed from the state at t = {} s in {} iteration(s); largest derivative {}{} (tolerance {tol:e})",
+        file.display(),
+        t.point.t,
+        t.iterations,
+        format_args!("{:e}", t.residual),
+        t.worst
+            .as_ref()
+            .map(|w| format!(" at {w}"))
+            .unwrap_or_default(),
+    );
+    let names = linearize::state_names(plan);
+    let w = names.iter().map(String::len).max().unwrap_or(0).max(5);
+    println!(
+        "  {:w$} {:>14} {:>14} {:>12}",
+        "state", "start", "trim", "derivative"
+    );
+    for (i, n) in names.iter().enumerate() {
+        let free = if t.freed.contains(n) { "  (free)" } else { "" };
+        println!(
+            "  {n:w$} {:>14} {:>14} {:>12}{free}",
+            tidy(t.start[i], 0.0),
+            tidy(t.point.xc[i], 0.0),
+            format!("{:.1e}", t.derivatives[i]),
+        );
+    }
+    for (e, v) in &t.inputs {
+        println!("  input {} = {}", e.name, tidy(*v, 0.0));
+    }
+}
+
 fn print_margins(what: &str, m: &Margins) {
     println!("margins of {what}:");
     match (m.gain_margin_db, m.phase_crossover_w) {
@@ -196,6 +312,13 @@ fn print_margins(what: &str, m: &Margins) {
     match (m.phase_margin_deg, m.gain_crossover_w) {
         (Some(p), Some(w)) => println!("  phase margin {} deg at {} rad/s", num(p), num(w)),
         _ => println!("  phase margin infinite (no gain crossover in the band)"),
+    }
+    match m.bandwidth_w {
+        Some(w) => println!(
+            "  closed-loop bandwidth (|L/(1+L)| down 3 dB) {} rad/s",
+            num(w)
+        ),
+        None => println!("  closed-loop bandwidth: |L/(1+L)| does not fall 3 dB in the band"),
     }
 }
 

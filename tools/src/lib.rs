@@ -327,6 +327,9 @@ enum Command {
         /// Overrides, as for `run`.
         #[arg(long = "set", value_name = "NAME=VALUE")]
         set: Vec<String>,
+        /// `--trim` and its options.
+        #[command(flatten)]
+        trim: cmd_linearize::TrimArgs,
     },
     /// Run YAML test cases: a diagram plus `expect` assertions on its signals.
     Test {
@@ -411,6 +414,7 @@ pub fn main_with_registry(registry: Registry) -> ExitCode {
             out,
             bode,
             set,
+            trim,
         } => cmd_linearize::linearize(cmd_linearize::Args {
             file,
             set,
@@ -422,6 +426,7 @@ pub fn main_with_registry(registry: Registry) -> ExitCode {
             at,
             out,
             bode,
+            trim,
         }),
         Command::Sweep {
             file,

@@ -178,6 +178,10 @@ pub struct Margins {
     pub gain_margin_db: Option<f64>,
     /// Its phase crossover frequency, rad/s.
     pub phase_crossover_w: Option<f64>,
+    /// The closed-loop bandwidth: the lowest frequency where `|L/(1 + L)|` has fallen
+    /// 3 dB below its value at the bottom of the band, rad/s (none if it does not in
+    /// the band).
+    pub bandwidth_w: Option<f64>,
 }
 
 /// Log-spaced frequencies two decades beyond the non-zero poles and zeros (0.01 to 100
@@ -271,6 +275,17 @@ pub fn margins(l: &dyn Fn(f64) -> Option<Complex<f64>>, w: &[f64]) -> Margins {
             }
         }
     }
+    // |T| relative to its low-frequency value, less 1/sqrt(2): its first sign change.
+    let t = |x: f64| {
+        let g = lf(x);
+        (g / (g + 1.0)).norm()
+    };
+    let t0 = w.first().map_or(f64::NAN, |&x| t(x));
+    let below = |x: f64| t(x) / t0 - std::f64::consts::FRAC_1_SQRT_2;
+    let bandwidth_w = w
+        .windows(2)
+        .find(|p| below(p[0]) > 0.0 && below(p[1]) <= 0.0)
+        .map(|p| bisect(&below, p[0], p[1]));
     let pm = gc
         .iter()
         .min_by(|x, y| x.phase_margin_deg.total_cmp(&y.phase_margin_deg));
@@ -284,5 +299,6 @@ pub fn margins(l: &dyn Fn(f64) -> Option<Complex<f64>>, w: &[f64]) -> Margins {
         phase_crossover_w: gm.map(|g| g.w),
         gain_crossovers: gc,
         phase_crossovers: pc,
+        bandwidth_w,
     }
 }

@@ -26,6 +26,10 @@ pub struct OperatingPoint {
     pub xd: Vec<f64>,
     /// Every signal at that step.
     pub signals: Vec<f64>,
+    /// Constant injections `(input element, value)` that are part of the operating
+    /// point: a trim's free inputs (`--trim-input`), added to the gathered value as
+    /// the channels' injections are.
+    pub bias: Vec<(usize, f64)>,
 }
 
 /// The evaluation function; its buffers are allocated once.
@@ -36,6 +40,8 @@ pub struct Evaluator<'p> {
     wired: Vec<Vec<(usize, usize)>>,
     /// Per block, the (input element, channel) injections.
     inject: Vec<Vec<(usize, usize)>>,
+    /// Per block, the operating point's constant (input element, value) injections.
+    bias: Vec<Vec<(usize, f64)>>,
     /// The input buffer at the operating point (cut elements keep these values).
     inputs0: Vec<f64>,
     /// The signal each input element is gathered from, if wired.
@@ -74,16 +80,21 @@ impl<'p> Evaluator<'p> {
                 source[g.dst + i] = Some(g.src + i);
             }
         }
+        let owner = |e: usize| {
+            plan.blocks
+                .iter()
+                .position(|pb| pb.inputs.contains(&e))
+                .expect("an injection is into some block's input")
+        };
         let mut inject = vec![Vec::new(); plan.blocks.len()];
         for (j, elems) in injections.iter().enumerate() {
             for &e in elems {
-                let b = plan
-                    .blocks
-                    .iter()
-                    .position(|pb| pb.inputs.contains(&e))
-                    .expect("an injection is into some block's input");
-                inject[b].push((e, j));
+                inject[owner(e)].push((e, j));
             }
+        }
+        let mut bias = vec![Vec::new(); plan.blocks.len()];
+        for &(e, v) in &op.bias {
+            bias[owner(e)].push((e, v));
         }
         Evaluator {
             plan,
@@ -92,6 +103,7 @@ impl<'p> Evaluator<'p> {
             op,
             wired,
             inject,
+            bias,
             inputs0,
             source,
             cut: cut.to_vec(),
@@ -109,11 +121,15 @@ impl<'p> Evaluator<'p> {
         }
         // A cut element is not re-gathered: reset it, so that the injection of the
         // derivative pass does not add to that of the output pass.
-        for &(e, _) in &self.inject[b] {
+        let touched = self.inject[b].iter().map(|&(e, _)| e);
+        for e in touched.chain(self.bias[b].iter().map(|&(e, _)| e)) {
             self.inputs[e] = match self.source[e] {
                 Some(s) if !self.cut[e] => self.signals[s],
                 _ => self.inputs0[e],
             };
+        }
+        for &(e, v) in &self.bias[b] {
+            self.inputs[e] += v;
         }
         for &(e, j) in &self.inject[b] {
             self.inputs[e] += u[j];

@@ -12,6 +12,7 @@ pub mod analysis;
 pub mod eval;
 pub mod plot;
 pub mod resolve;
+pub mod trim;
 
 use nalgebra::DMatrix;
 
@@ -69,6 +70,7 @@ pub fn operating_point(plan: &Plan) -> Result<OperatingPoint, String> {
             xc: sim.continuous_state().to_vec(),
             xd: sim.discrete_state().to_vec(),
             signals: sim.signals().to_vec(),
+            bias: Vec::new(),
         }),
         Status::Failed(e) => Err(format!("the run to the operating point failed: {e}")),
         Status::Cancelled => Err("the run to the operating point was cancelled".into()),
