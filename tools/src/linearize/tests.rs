@@ -279,3 +279,16 @@ fn the_poles_of_the_pid_baseline_with_its_attitude_loop_opened_are_found() {
     assert_eq!(poles.len(), p.n_xc);
     assert!(poles.iter().all(|z| z.is_finite()), "{poles:?}");
 }
+
+#[test]
+fn the_closed_loop_bandwidth_of_unity_feedback_around_5_over_s_is_5_rad_s() {
+    let l = lin("integrator_loop.yaml", 0.0, &[], &[], &["int.u"]).unwrap();
+    let f = super::super::cmd_linearize::loop_transfer(&l);
+    let s = siso(&l);
+    let m = analysis::margins(&f, &analysis::grid(&s.poles, &s.zeros));
+    let bw = m.bandwidth_w.unwrap();
+    assert!((bw - 5.0).abs() < 1e-6, "{bw}");
+    assert!((m.gain_crossover_w.unwrap() - 5.0).abs() < 1e-6);
+    assert!((m.phase_margin_deg.unwrap() - 90.0).abs() < 1e-6);
+    assert!(m.phase_crossovers.is_empty());
+}

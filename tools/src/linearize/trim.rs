@@ -371,3 +371,7 @@ pub fn trim(plan: &Plan, op: &OperatingPoint, req: &TrimRequest) -> Result<Trim,
             .collect(),
     })
 }
+
+#[cfg(test)]
+#[path = "trim_tests.rs"]
+mod tests;
