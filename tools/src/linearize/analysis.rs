@@ -19,13 +19,56 @@ impl From<Complex<f64>> for C64 {
     }
 }
 
-/// The eigenvalues of `a`, sorted by real part then imaginary part; NaN when the QR
-/// iteration does not converge (nalgebra's `complex_eigenvalues` would iterate forever).
+/// `a` balanced: a diagonal similarity by powers of two that brings each row and
+/// column to the same norm (Parlett and Reinsch, as LAPACK's `dgebal` does before
+/// `dhseqr`). The eigenvalues are unchanged and exact (powers of two scale without
+/// rounding); the QR iteration converges on models whose entries span many decades
+/// (a high-gain observer's 1/ε² next to a slow adaptation), where it did not before.
+fn balance(mut a: DMatrix<f64>) -> DMatrix<f64> {
+    let n = a.nrows();
+    // A sweep that changes nothing ends it; 100 bound it on any input.
+    for _ in 0..100 {
+        let mut done = true;
+        for i in 0..n {
+            let (mut c, mut r) = (0.0, 0.0);
+            for j in (0..n).filter(|&j| j != i) {
+                c += a[(j, i)].abs();
+                r += a[(i, j)].abs();
+            }
+            if c == 0.0 || r == 0.0 || !(c + r).is_finite() {
+                continue;
+            }
+            let s = c + r;
+            let mut f = 1.0;
+            while c < r / 2.0 {
+                f *= 2.0;
+                c *= 4.0;
+            }
+            while c > r * 2.0 {
+                f /= 2.0;
+                c /= 4.0;
+            }
+            if (c + r) / f < 0.95 * s {
+                done = false;
+                a.row_mut(i).iter_mut().for_each(|v| *v /= f);
+                a.column_mut(i).iter_mut().for_each(|v| *v *= f);
+            }
+        }
+        if done {
+            break;
+        }
+    }
+    a
+}
+
+/// The eigenvalues of `a` (balanced first), sorted by real part then imaginary part;
+/// NaN when the QR iteration does not converge (nalgebra's `complex_eigenvalues`
+/// would iterate forever).
 pub fn eigenvalues(a: &DMatrix<f64>) -> Vec<Complex<f64>> {
     if a.nrows() == 0 {
         return Vec::new();
     }
-    let Some(schur) = nalgebra::linalg::Schur::try_new(a.clone(), 1e-13, 10_000) else {
+    let Some(schur) = nalgebra::linalg::Schur::try_new(balance(a.clone()), 1e-13, 10_000) else {
         return vec![Complex::new(f64::NAN, f64::NAN); a.nrows()];
     };
     let mut v: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
@@ -179,8 +222,7 @@ pub struct Margins {
     /// Its phase crossover frequency, rad/s.
     pub phase_crossover_w: Option<f64>,
     /// The closed-loop bandwidth: the lowest frequency where `|L/(1 + L)|` has fallen
-    /// 3 dB below its value at the bottom of the band, rad/s (none if it does not in
-    /// the band).
+    /// 3 dB below its DC value, rad/s (none if it does not in the band).
     pub bandwidth_w: Option<f64>,
 }
 
@@ -275,12 +317,16 @@ pub fn margins(l: &dyn Fn(f64) -> Option<Complex<f64>>, w: &[f64]) -> Margins {
             }
         }
     }
-    // |T| relative to its low-frequency value, less 1/sqrt(2): its first sign change.
+    // |T| relative to its DC value, less 1/sqrt(2): its first sign change. With a pole
+    // of L at the origin (L(0) singular or infinite), T(0) = 1.
     let t = |x: f64| {
         let g = lf(x);
         (g / (g + 1.0)).norm()
     };
-    let t0 = w.first().map_or(f64::NAN, |&x| t(x));
+    let t0 = match l(0.0) {
+        Some(g) if g.norm().is_finite() => (g / (g + 1.0)).norm(),
+        _ => 1.0,
+    };
     let below = |x: f64| t(x) / t0 - std::f64::consts::FRAC_1_SQRT_2;
     let bandwidth_w = w
         .windows(2)

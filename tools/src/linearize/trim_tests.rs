@@ -267,3 +267,62 @@ fn every_bad_trim_argument_is_an_error_naming_it_with_a_suggestion() {
     };
     assert!(bad(run("cubic.yaml", &r).1).contains("--trim-tol 0"));
 }
+
+/// The paper loop holding (0, 0, 5) m with no disturbance, from its state at 30 s.
+fn paper_hover() -> ferrolink_graph::Plan {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../diagrams/paper_lissajous.yaml");
+    let set = ferrolink_graph::compile::parse_overrides(&strs(&[
+        "sim.stop=30",
+        "traj.amplitude=[0,0,0]",
+        "d_roll.variance=0",
+        "d_pitch.minimum=0",
+        "d_pitch.maximum=1e-300",
+        "d_yaw.noise_power=0",
+        "d_x.xi0=[0,0]",
+        "d_y.kappa=0",
+        "d_z.v=0",
+        "d_z.kappa=0",
+    ]))
+    .unwrap();
+    ferrolink_graph::compile_file(&path, &set).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The trimmed paper loop has entries from 1e-6 to 5e7 (its high-gain observers next
+/// to its adaptation): unbalanced, the QR iteration did not converge on it and every
+/// pole printed as NaN.
+#[test]
+fn the_paper_loop_trims_at_hover_with_its_adaptation_frozen_and_its_poles_are_found() {
+    let p = paper_hover();
+    let op = operating_point(&p).unwrap();
+    let mut free = Vec::new();
+    for axis in ["x", "y", "z", "roll", "pitch", "yaw"] {
+        free.push(format!("{axis}.adapt"));
+        free.push(format!("{axis}.smc"));
+    }
+    let r = TrimRequest {
+        free,
+        ..TrimRequest::default()
+    };
+    let t = trim(&p, &op, &r).unwrap();
+    assert!(t.residual <= 1e-9, "{}", t.residual);
+    // The roll axis is at rest, level, inside its boundary layer (S = 0).
+    let names = crate::linearize::state_names(&p);
+    let quad = names.iter().position(|n| n == "quad[0]").unwrap();
+    assert!(t.point.xc[quad..quad + 4].iter().all(|v| v.abs() < 1e-12));
+    let l = linearize(
+        &p,
+        t.point,
+        &Request {
+            open: strs(&["mix.u[1]"]),
+            ..Request::default()
+        },
+    )
+    .unwrap();
+    let poles = analysis::eigenvalues(&l.a);
+    assert_eq!(poles.len(), p.n_xc);
+    assert!(poles.iter().all(|z| z.is_finite()), "{poles:?}");
+    // The attitude reference model's poles, ζ = 0.25 and ω = 4: −1 ± 3.873j.
+    let want = Complex::new(-1.0, 15f64.sqrt());
+    assert!(poles.iter().any(|z| (z - want).norm() < 1e-6), "{poles:?}");
+}
