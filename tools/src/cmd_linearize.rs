@@ -66,6 +66,7 @@ struct Model<'a> {
     states: &'a [String],
     inputs: &'a [String],
     outputs: &'a [String],
+    y0: &'a [f64],
     #[serde(rename = "A")]
     a: Vec<Vec<f64>>,
     #[serde(rename = "B")]
@@ -179,6 +180,7 @@ pub fn linearize(args: Args) -> u8 {
             states: &lin.states,
             inputs: &lin.inputs,
             outputs: &lin.outputs,
+            y0: &lin.y0,
             a: rows(&lin.a),
             b: rows(&lin.b),
             c: rows(&lin.c),
@@ -242,7 +244,8 @@ fn write_bode(dir: &Path, lin: &Linear, s: &analysis::Siso) -> Result<(), String
     std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
     let l = loop_transfer(lin);
     let w = analysis::grid(&s.poles, &s.zeros);
-    let at_origin = |v: &[Complex<f64>]| v.iter().filter(|z| z.norm() < 1e-9).count() as i32;
+    let r = analysis::origin_radius(&s.poles, &s.zeros);
+    let at_origin = |v: &[Complex<f64>]| v.iter().filter(|z| z.norm() < r).count() as i32;
     let pts = analysis::bode(&l, &w, at_origin(&s.poles) - at_origin(&s.zeros));
     let m = analysis::margins(&l, &w);
     let what = match &lin.loop_wire {
@@ -375,6 +378,13 @@ fn print_model(file: &Path, lin: &Linear, poles: &[Complex<f64>], siso: Option<&
     if let Some(w) = &lin.loop_wire {
         println!("  wire {w} opened: u is injected at its destination, y is its source; the loop transfer is L = -y/u");
     }
+    let at: Vec<String> = lin
+        .outputs
+        .iter()
+        .zip(&lin.y0)
+        .map(|(n, v)| format!("{n} = {}", tidy(*v, 0.0)))
+        .collect();
+    println!("outputs at the operating point: {}", at.join(", "));
     print_matrix("A", &lin.a, &lin.states, &lin.states);
     print_matrix("B", &lin.b, &lin.states, &lin.inputs);
     print_matrix("C", &lin.c, &lin.outputs, &lin.states);
@@ -388,6 +398,15 @@ fn print_model(file: &Path, lin: &Linear, poles: &[Complex<f64>], siso: Option<&
             list(poles)
         }
     );
+    let zeros: &[Complex<f64>] = siso.map_or(&[], |s| &s.zeros);
+    let r = analysis::origin_radius(poles, zeros);
+    let near = poles.iter().filter(|z| z.norm() < r).count();
+    if near > 1 {
+        println!(
+            "  ({near} poles within {} of the origin, counted there for the Bode band and phase: a multiple pole at 0 comes out split by rounding)",
+            num(r)
+        );
+    }
     if let Some(s) = siso {
         println!(
             "zeros: {}",

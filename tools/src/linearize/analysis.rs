@@ -226,14 +226,30 @@ pub struct Margins {
     pub bandwidth_w: Option<f64>,
 }
 
-/// Log-spaced frequencies two decades beyond the non-zero poles and zeros (0.01 to 100
-/// rad/s if there are none), 100 per decade.
+/// The radius within which a pole or zero counts as at the origin:
+/// `1e-4·max(1, largest magnitude)`. A k-fold pole at 0 (the integrators of a cascade)
+/// comes out of the QR iteration as k roots of size about `(ε·|A|)^(1/k)` around it,
+/// 5e-5 for the sixfold pole of the PID baseline's roll loop; counted as non-zero, they
+/// stretched the band to 1e-6 rad/s and started the phase a turn off.
+pub fn origin_radius(poles: &[Complex<f64>], zeros: &[Complex<f64>]) -> f64 {
+    let big = poles
+        .iter()
+        .chain(zeros)
+        .map(|z| z.norm())
+        .filter(|m| m.is_finite())
+        .fold(1.0, f64::max);
+    1e-4 * big
+}
+
+/// Log-spaced frequencies two decades beyond the poles and zeros away from the origin
+/// ([`origin_radius`]), 0.01 to 100 rad/s if there are none, 100 per decade.
 pub fn grid(poles: &[Complex<f64>], zeros: &[Complex<f64>]) -> Vec<f64> {
+    let r = origin_radius(poles, zeros);
     let mags: Vec<f64> = poles
         .iter()
         .chain(zeros)
         .map(|z| z.norm())
-        .filter(|&m| m > 1e-9)
+        .filter(|&m| m > r)
         .collect();
     let lo = mags.iter().copied().fold(f64::INFINITY, f64::min).min(1.0) / 100.0;
     let hi = mags.iter().copied().fold(0.0, f64::max).max(1.0) * 100.0;

@@ -53,6 +53,8 @@ pub struct Linear {
     pub inputs: Vec<String>,
     /// Output names.
     pub outputs: Vec<String>,
+    /// The outputs' values at the operating point (the deviations' origin).
+    pub y0: Vec<f64>,
     /// The loop broken when the channel is an opened wire: then the loop transfer is
     /// `L = −y/u` (negative feedback convention, margins are computed on 1 + L).
     pub loop_wire: Option<String>,
@@ -145,6 +147,12 @@ pub fn linearize(plan: &Plan, op: OperatingPoint, req: &Request) -> Result<Linea
     let t = op.t;
     let mut ev = Evaluator::new(plan, op, &cut, &injections);
     let y_idx: Vec<usize> = outs.iter().map(|e| e.index).collect();
+    let x0 = ev.point().xc.clone();
+    let mut dx = vec![0.0; x0.len()];
+    let y0 = {
+        let s = ev.eval(&x0, &vec![0.0; ins.len()], &mut dx);
+        y_idx.iter().map(|&k| s[k]).collect()
+    };
     let (a, b, c, d) = jacobians(&mut ev, ins.len(), &y_idx);
     Ok(Linear {
         t,
@@ -155,6 +163,7 @@ pub fn linearize(plan: &Plan, op: OperatingPoint, req: &Request) -> Result<Linea
         states: state_names(plan),
         inputs: ins.into_iter().map(|e| e.name).collect(),
         outputs: outs.into_iter().map(|e| e.name).collect(),
+        y0,
         loop_wire,
     })
 }

@@ -47,7 +47,10 @@ pub fn bode_png(dir: &Path, title: &str, pts: &[BodePoint], m: &Margins) -> Resu
             .x_label_area_size(30)
             .y_label_area_size(60)
             .build_cartesian_2d((w0..w1).log_scale(), mag.clone())?;
-        c.configure_mesh().y_desc("magnitude (dB)").draw()?;
+        c.configure_mesh()
+            .x_label_formatter(&|w| frequency(*w))
+            .y_desc("magnitude (dB)")
+            .draw()?;
         c.draw_series(line(
             pts.iter().map(|p| (p.w, p.mag_db)),
             RUN.stroke_width(2),
@@ -62,6 +65,7 @@ pub fn bode_png(dir: &Path, title: &str, pts: &[BodePoint], m: &Margins) -> Resu
             .y_label_area_size(60)
             .build_cartesian_2d((w0..w1).log_scale(), ph.clone())?;
         c.configure_mesh()
+            .x_label_formatter(&|w| frequency(*w))
             .x_desc("frequency (rad/s)")
             .y_desc("phase (deg)")
             .draw()?;
@@ -69,7 +73,7 @@ pub fn bode_png(dir: &Path, title: &str, pts: &[BodePoint], m: &Margins) -> Resu
             pts.iter().map(|p| (p.w, p.phase_deg)),
             RUN.stroke_width(2),
         ))?;
-        for k in [-540.0, -180.0, 180.0] {
+        for k in [-900.0, -540.0, -180.0, 180.0] {
             if ph.contains(&k) {
                 c.draw_series(line([(w0, k), (w1, k)], BLACK.mix(0.4)))?;
             }
@@ -79,4 +83,44 @@ pub fn bode_png(dir: &Path, title: &str, pts: &[BodePoint], m: &Margins) -> Resu
         }
         Ok(())
     })
+}
+
+/// A tick of the log frequency axis, to three significant digits: `0.01`, `100`,
+/// `1e-06` (plotters' default prints `9.999999999999999e-5`).
+fn frequency(w: f64) -> String {
+    if w <= 0.0 || !w.is_finite() {
+        return format!("{w}");
+    }
+    let e = w.log10().floor() as i32;
+    let m = (w / 10f64.powi(e) * 100.0).round() / 100.0;
+    if (-2..=4).contains(&e) {
+        let v = m * 10f64.powi(e);
+        let digits = (2 - e).max(0) as usize;
+        let t = format!("{v:.digits$}");
+        let t = if t.contains('.') {
+            t.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            t
+        };
+        t
+    } else if m == 1.0 {
+        format!("1e{e}")
+    } else {
+        format!("{m}e{e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn frequency_ticks_are_short() {
+        let f = super::frequency;
+        assert_eq!(f(1e-6), "1e-6");
+        assert_eq!(f(9.999999999999999e-5), "1e-4");
+        assert_eq!(f(0.01), "0.01");
+        assert_eq!(f(0.5), "0.5");
+        assert_eq!(f(1.0), "1");
+        assert_eq!(f(100.0), "100");
+        assert_eq!(f(2e5), "2e5");
+    }
 }
