@@ -326,3 +326,34 @@ fn the_paper_loop_trims_at_hover_with_its_adaptation_frozen_and_its_poles_are_fo
     let want = Complex::new(-1.0, 15f64.sqrt());
     assert!(poles.iter().any(|z| (z - want).norm() < 1e-6), "{poles:?}");
 }
+
+/// Before poles near the origin were counted there ([`analysis::origin_radius`]), the
+/// sixfold pole at 0 of the hover roll loop, returned as six roots of size 5e-5, put
+/// the band's bottom at 1e-6 rad/s and the phase's start at −180° instead of −540°.
+#[test]
+fn the_bode_band_of_the_hover_roll_loop_ignores_its_split_pole_at_the_origin() {
+    let (p, t) = run("hover_pid.yaml", &req(&[], &[], &[]));
+    let l = linearize(
+        &p,
+        t.unwrap().point,
+        &Request {
+            open: strs(&["mix.u[1]"]),
+            ..Request::default()
+        },
+    )
+    .unwrap();
+    let s = analysis::siso(&l.a, &l.b, &l.c, l.d[(0, 0)]);
+    let r = analysis::origin_radius(&s.poles, &s.zeros);
+    let near: Vec<_> = s.poles.iter().filter(|z| z.norm() < r).collect();
+    assert_eq!(near.len(), 6, "{:?}", s.poles);
+    assert!(
+        near.iter().all(|z| z.norm() > 1e-9),
+        "split by rounding: {near:?}"
+    );
+    let w = analysis::grid(&s.poles, &s.zeros);
+    // The slowest pole away from the origin is −0.349: the band starts 2 decades below.
+    assert!((w[0] - 0.3488 / 100.0).abs() < 1e-5, "{}", w[0]);
+    let f = crate::cmd_linearize::loop_transfer(&l);
+    let b = analysis::bode(&f, &w[..1], near.len() as i32);
+    assert!((b[0].phase_deg + 540.0).abs() < 10.0, "{b:?}");
+}
