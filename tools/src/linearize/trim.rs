@@ -198,7 +198,7 @@ impl Problem<'_, '_> {
 /// The largest |r_i| and its index.
 fn worst(r: &DVector<f64>) -> (f64, Option<usize>) {
     r.iter().enumerate().fold((0.0, None), |(m, k), (i, &v)| {
-        if !(v.abs() <= m) {
+        if v.is_nan() || v.abs() > m {
             (v.abs(), Some(i))
         } else {
             (m, k)
@@ -308,7 +308,7 @@ pub fn trim(plan: &Plan, op: &OperatingPoint, req: &TrimRequest) -> Result<Trim,
         let r2 = r.norm_squared();
         // What the linear model predicts the squared residual falls by for the full step.
         let predicted = r2 - (&r + &j * &delta).norm_squared();
-        if !(predicted > 1e-12 * r2) {
+        if predicted.is_nan() || predicted <= 1e-12 * r2 {
             return Err(Failed(left(
                 &p,
                 format!(

@@ -215,9 +215,12 @@ fn the_iteration_limit_is_a_located_failure() {
     );
 }
 
+/// Freed states, fixed states, trim inputs, and a part of the expected message.
+type Case<'a> = (&'a [&'a str], &'a [&'a str], &'a [&'a str], &'a str);
+
 #[test]
 fn every_bad_trim_argument_is_an_error_naming_it_with_a_suggestion() {
-    let cases: &[(&[&str], &[&str], &[&str], &str)] = &[
+    let cases: &[Case] = &[
         (
             &["gg"],
             &[],
