@@ -19,13 +19,56 @@ impl From<Complex<f64>> for C64 {
     }
 }
 
-/// The eigenvalues of `a`, sorted by real part then imaginary part; NaN when the QR
-/// iteration does not converge (nalgebra's `complex_eigenvalues` would iterate forever).
+/// `a` balanced: a diagonal similarity by powers of two that brings each row and
+/// column to the same norm (Parlett and Reinsch, as LAPACK's `dgebal` does before
+/// `dhseqr`). The eigenvalues are unchanged and exact (powers of two scale without
+/// rounding); the QR iteration converges on models whose entries span many decades
+/// (a high-gain observer's 1/ε² next to a slow adaptation), where it did not before.
+fn balance(mut a: DMatrix<f64>) -> DMatrix<f64> {
+    let n = a.nrows();
+    // A sweep that changes nothing ends it; 100 bound it on any input.
+    for _ in 0..100 {
+        let mut done = true;
+        for i in 0..n {
+            let (mut c, mut r) = (0.0, 0.0);
+            for j in (0..n).filter(|&j| j != i) {
+                c += a[(j, i)].abs();
+                r += a[(i, j)].abs();
+            }
+            if c == 0.0 || r == 0.0 || !(c + r).is_finite() {
+                continue;
+            }
+            let s = c + r;
+            let mut f = 1.0;
+            while c < r / 2.0 {
+                f *= 2.0;
+                c *= 4.0;
+            }
+            while c > r * 2.0 {
+                f /= 2.0;
+                c /= 4.0;
+            }
+            if (c + r) / f < 0.95 * s {
+                done = false;
+                a.row_mut(i).iter_mut().for_each(|v| *v /= f);
+                a.column_mut(i).iter_mut().for_each(|v| *v *= f);
+            }
+        }
+        if done {
+            break;
+        }
+    }
+    a
+}
+
+/// The eigenvalues of `a` (balanced first), sorted by real part then imaginary part;
+/// NaN when the QR iteration does not converge (nalgebra's `complex_eigenvalues`
+/// would iterate forever).
 pub fn eigenvalues(a: &DMatrix<f64>) -> Vec<Complex<f64>> {
     if a.nrows() == 0 {
         return Vec::new();
     }
-    let Some(schur) = nalgebra::linalg::Schur::try_new(a.clone(), 1e-13, 10_000) else {
+    let Some(schur) = nalgebra::linalg::Schur::try_new(balance(a.clone()), 1e-13, 10_000) else {
         return vec![Complex::new(f64::NAN, f64::NAN); a.nrows()];
     };
     let mut v: Vec<Complex<f64>> = schur.complex_eigenvalues().iter().copied().collect();
@@ -178,16 +221,35 @@ pub struct Margins {
     pub gain_margin_db: Option<f64>,
     /// Its phase crossover frequency, rad/s.
     pub phase_crossover_w: Option<f64>,
+    /// The closed-loop bandwidth: the lowest frequency where `|L/(1 + L)|` has fallen
+    /// 3 dB below its DC value, rad/s (none if it does not in the band).
+    pub bandwidth_w: Option<f64>,
 }
 
-/// Log-spaced frequencies two decades beyond the non-zero poles and zeros (0.01 to 100
-/// rad/s if there are none), 100 per decade.
+/// The radius within which a pole or zero counts as at the origin:
+/// `1e-4·max(1, largest magnitude)`. A k-fold pole at 0 (the integrators of a cascade)
+/// comes out of the QR iteration as k roots of size about `(ε·|A|)^(1/k)` around it,
+/// 5e-5 for the sixfold pole of the PID baseline's roll loop; counted as non-zero, they
+/// stretched the band to 1e-6 rad/s and started the phase a turn off.
+pub fn origin_radius(poles: &[Complex<f64>], zeros: &[Complex<f64>]) -> f64 {
+    let big = poles
+        .iter()
+        .chain(zeros)
+        .map(|z| z.norm())
+        .filter(|m| m.is_finite())
+        .fold(1.0, f64::max);
+    1e-4 * big
+}
+
+/// Log-spaced frequencies two decades beyond the poles and zeros away from the origin
+/// ([`origin_radius`]), 0.01 to 100 rad/s if there are none, 100 per decade.
 pub fn grid(poles: &[Complex<f64>], zeros: &[Complex<f64>]) -> Vec<f64> {
+    let r = origin_radius(poles, zeros);
     let mags: Vec<f64> = poles
         .iter()
         .chain(zeros)
         .map(|z| z.norm())
-        .filter(|&m| m > 1e-9)
+        .filter(|&m| m > r)
         .collect();
     let lo = mags.iter().copied().fold(f64::INFINITY, f64::min).min(1.0) / 100.0;
     let hi = mags.iter().copied().fold(0.0, f64::max).max(1.0) * 100.0;
@@ -271,6 +333,21 @@ pub fn margins(l: &dyn Fn(f64) -> Option<Complex<f64>>, w: &[f64]) -> Margins {
             }
         }
     }
+    // |T| relative to its DC value, less 1/sqrt(2): its first sign change. With a pole
+    // of L at the origin (L(0) singular or infinite), T(0) = 1.
+    let t = |x: f64| {
+        let g = lf(x);
+        (g / (g + 1.0)).norm()
+    };
+    let t0 = match l(0.0) {
+        Some(g) if g.norm().is_finite() => (g / (g + 1.0)).norm(),
+        _ => 1.0,
+    };
+    let below = |x: f64| t(x) / t0 - std::f64::consts::FRAC_1_SQRT_2;
+    let bandwidth_w = w
+        .windows(2)
+        .find(|p| below(p[0]) > 0.0 && below(p[1]) <= 0.0)
+        .map(|p| bisect(&below, p[0], p[1]));
     let pm = gc
         .iter()
         .min_by(|x, y| x.phase_margin_deg.total_cmp(&y.phase_margin_deg));
@@ -284,5 +361,6 @@ pub fn margins(l: &dyn Fn(f64) -> Option<Complex<f64>>, w: &[f64]) -> Margins {
         phase_crossover_w: gm.map(|g| g.w),
         gain_crossovers: gc,
         phase_crossovers: pc,
+        bandwidth_w,
     }
 }
