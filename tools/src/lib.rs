@@ -17,6 +17,8 @@
 //! not be written, 2 diagram error or bad usage (a kind of the user's that reuses a
 //! taken name is a usage error at start-up).
 
+/// Library entry points for embedding: run, save, read, check and sweep as values.
+pub mod api;
 mod cmd_blocks;
 mod cmd_check;
 mod cmd_codegen;

@@ -1,0 +1,175 @@
+//! A sweep as rows: the cases `ferrolink sweep` runs (the same grid order, seeds and
+//! workers, [`crate::sweep`]), each row the cells of its `summary.csv` line, with no
+//! files written.
+
+use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+
+use crate::sweep::cases::{self, Axis};
+use crate::sweep::run::{self, Job};
+use crate::sweep::{seed, summary};
+
+use super::Error;
+
+/// One axis of the grid: a parameter and its values (YAML text each); one value is a
+/// fixed override, the same in every case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridAxis {
+    /// The override target, `quad.mass` or `sim.stop`.
+    pub name: String,
+    /// Its values.
+    pub values: Vec<String>,
+}
+
+impl GridAxis {
+    /// An axis from a `--set NAME=SPEC` argument (`a,b,c`, `lo:hi:n` or one value).
+    pub fn parse(arg: &str) -> Result<GridAxis, Error> {
+        let a = Axis::parse(arg).map_err(Error::Usage)?;
+        Ok(GridAxis {
+            name: a.name,
+            values: a.values,
+        })
+    }
+}
+
+/// What to sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepRequest {
+    /// The diagram (it needs a `report:` section).
+    pub file: PathBuf,
+    /// The axes, the first varying slowest.
+    pub grid: Vec<GridAxis>,
+    /// Stop time in s, every case.
+    pub stop: Option<f64>,
+    /// Replicates per grid point (replicate r runs with SplitMix64(seed, r)).
+    pub seeds: u64,
+    /// Cases at once (`None`: one per core).
+    pub jobs: Option<usize>,
+}
+
+/// The table: the header and, per case in case order, its cells as `summary.csv` writes
+/// them (numbers in full; an empty cell for a metric the case has not).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepRows {
+    /// `case`, `seed`, the swept parameters, the metrics, `diverged`, `status`.
+    pub header: Vec<String>,
+    /// One row per case.
+    pub rows: Vec<Vec<String>>,
+}
+
+/// Runs every case of `req` and returns the table. A case that fails or diverges is a
+/// row saying so; an argument or diagram error stops the sweep before any case runs.
+pub fn sweep(req: &SweepRequest) -> Result<SweepRows, Error> {
+    if req.seeds == 0 {
+        return Err(Error::Usage(
+            "seeds=0: a sweep needs at least one seed".into(),
+        ));
+    }
+    let mut axes: Vec<Axis> = Vec::new();
+    for a in &req.grid {
+        if a.values.is_empty() {
+            return Err(Error::Usage(format!("`{}` has no values", a.name)));
+        }
+        if axes.iter().any(|x| x.name == a.name) {
+            return Err(Error::Usage(format!("`{}` is given twice", a.name)));
+        }
+        axes.push(Axis {
+            name: a.name.clone(),
+            values: a.values.clone(),
+        });
+    }
+    if let Some(s) = req.stop {
+        if axes.iter().any(|a| a.name == "sim.stop") {
+            return Err(Error::Usage(
+                "`sim.stop` is in the grid and `stop` is given: give one".into(),
+            ));
+        }
+        axes.push(Axis {
+            name: "sim.stop".into(),
+            values: vec![s.to_string()],
+        });
+    }
+    // Every value must be a valid override, and the fixed ones must compile, before
+    // any case runs.
+    let all: Vec<String> = axes
+        .iter()
+        .flat_map(|a| a.values.iter().map(move |v| format!("{}={v}", a.name)))
+        .collect();
+    super::compile_overrides_only(&all)?;
+    let fixed: Vec<String> = axes
+        .iter()
+        .filter(|a| !a.is_swept())
+        .map(|a| format!("{}={}", a.name, a.values[0]))
+        .collect();
+    let base = super::compile(&req.file, &fixed)?;
+    let report = base.report.as_ref().ok_or_else(|| {
+        Error::Usage(format!(
+            "{}: the diagram has no `report:` section; a sweep tabulates the report's \
+             metrics (see \"Report\" in diagrams/README.md)",
+            req.file.display()
+        ))
+    })?;
+    let columns = summary::metric_columns(report);
+    let seed_axis = axes
+        .iter()
+        .position(|a| a.name == "sim.seed" && a.is_swept());
+    let mut jobs = Vec::new();
+    let mut cells = Vec::new();
+    for case in cases::expand(&axes, req.seeds).map_err(Error::Usage)? {
+        let base_seed = match seed_axis {
+            Some(k) => case.values[k].parse::<u64>().map_err(|_| {
+                Error::Usage(format!(
+                    "sim.seed: `{}` is not a seed (a whole number from 0 to 2^64-1)",
+                    case.values[k]
+                ))
+            })?,
+            None => base.sim.seed,
+        };
+        let seed = seed::derive(base_seed, case.replicate);
+        let mut sets: Vec<String> = axes
+            .iter()
+            .zip(case.sets(&axes))
+            .filter(|(a, _)| a.name != "sim.seed")
+            .map(|(_, s)| s)
+            .collect();
+        sets.push(format!("sim.seed={seed}"));
+        let params: Vec<String> = axes
+            .iter()
+            .zip(&case.values)
+            .filter(|(a, _)| a.is_swept())
+            .map(|(_, v)| v.clone())
+            .collect();
+        jobs.push(Job {
+            index: case.index,
+            sets,
+        });
+        cells.push((params, seed));
+    }
+    let cancel = AtomicBool::new(false);
+    let opts = run::Options {
+        file: &req.file,
+        registry: crate::registry(),
+        jobs: req
+            .jobs
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+            .max(1),
+        mcap_dir: None,
+        cancel: &cancel,
+        interpreted: false,
+    };
+    let results = run::run_all(&jobs, &opts, |_| {});
+    let names: Vec<String> = axes
+        .iter()
+        .filter(|a| a.is_swept())
+        .map(|a| a.name.clone())
+        .collect();
+    let rows = results
+        .iter()
+        .zip(&cells)
+        .map(|(r, (params, seed))| summary::row(r.index, *seed, params, &columns, r))
+        .collect();
+    Ok(SweepRows {
+        header: summary::header(&names, &columns),
+        rows,
+    })
+}
