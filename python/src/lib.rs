@@ -27,7 +27,7 @@ fn run(py: Python<'_>, path: PathBuf, set: Vec<String>, stop: Option<f64>) -> Py
         stop,
     };
     let flight = guarded(py, move || api::run(req))?;
-    Ok(Run::from_flight(py, flight))
+    Ok(Run::from_flight(flight))
 }
 
 /// Reads a ferrolink MCAP log.

@@ -15,23 +15,19 @@ enum Origin {
     /// Flown in this process: saved by replaying it into the CLI's log writer.
     Flight(Box<Flight>),
     /// Read from this log: saved as a copy of it.
-    Log(PathBuf),
+    Log(Signals, PathBuf),
 }
 
 /// A run: `run["motor.y"]`, `run.t`, `run.signals`, `run.report`, `run.save(path)`.
 #[pyclass(frozen, module = "ferrolink")]
 pub struct Run {
-    signals: Signals,
     origin: Origin,
 }
 
 impl Run {
     /// A run flown by `ferrolink.run`.
-    pub fn from_flight(py: Python<'_>, flight: Flight) -> Self {
-        // Copying the samples out is the longest part after the flight: without the GIL.
-        let signals = py.detach(|| flight.signals());
+    pub fn from_flight(flight: Flight) -> Self {
         Run {
-            signals,
             origin: Origin::Flight(Box::new(flight)),
         }
     }
@@ -39,15 +35,22 @@ impl Run {
     /// A run read by `ferrolink.read` from `path`.
     pub fn from_log(signals: Signals, path: PathBuf) -> Self {
         Run {
-            signals,
-            origin: Origin::Log(path),
+            origin: Origin::Log(signals, path),
+        }
+    }
+
+    /// The run's signals, wherever they came from (one copy in memory).
+    fn all(&self) -> &Signals {
+        match &self.origin {
+            Origin::Flight(f) => &f.signals,
+            Origin::Log(s, _) => s,
         }
     }
 
     fn series(&self, name: &str) -> PyResult<&Series> {
-        self.signals.get(name).ok_or_else(|| {
+        self.all().get(name).ok_or_else(|| {
             let close: Vec<&str> = self
-                .signals
+                .all()
                 .series
                 .iter()
                 .map(|s| s.name.as_str())
@@ -90,18 +93,18 @@ impl Run {
     }
 
     fn __contains__(&self, name: &str) -> bool {
-        self.signals.get(name).is_some()
+        self.all().get(name).is_some()
     }
 
     fn __len__(&self) -> usize {
-        self.signals.series.len()
+        self.all().series.len()
     }
 
     /// The sample times in s of every logged signal (their union when log rates differ:
     /// then see `times(name)`).
     #[getter]
     fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_vec(py, self.signals.times())
+        PyArray1::from_vec(py, self.all().times())
     }
 
     /// The sample times in s of signal `name`.
@@ -122,7 +125,7 @@ impl Run {
     /// Every logged signal's name, in log order.
     #[getter]
     fn signals(&self) -> Vec<String> {
-        self.signals.series.iter().map(|s| s.name.clone()).collect()
+        self.all().series.iter().map(|s| s.name.clone()).collect()
     }
 
     /// The report metrics (`pos_rmse_x`, ..., `diverged`, `status`); empty without a
@@ -130,7 +133,7 @@ impl Run {
     #[getter]
     fn report<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
-        for (k, v) in &self.signals.report {
+        for (k, v) in &self.all().report {
             match v {
                 Metric::Number(x) => d.set_item(k, *x)?,
                 Metric::Flag(b) => d.set_item(k, *b)?,
@@ -143,13 +146,13 @@ impl Run {
     /// How the run ended: `completed`, `failed: why` or `cancelled`.
     #[getter]
     fn status(&self) -> String {
-        self.signals.status.clone()
+        self.all().status.clone()
     }
 
     /// The log's `run` record: seed, dt, stop, solver, diagram, command line, ...
     #[getter]
     fn info(&self) -> std::collections::BTreeMap<String, String> {
-        self.signals.run_info.clone()
+        self.all().run_info.clone()
     }
 
     /// The shell command that makes this run's log: `ferrolink run FILE --set ... --stop
@@ -158,7 +161,7 @@ impl Run {
     fn command(&self) -> Option<String> {
         match &self.origin {
             Origin::Flight(f) => Some(f.cli_command(None)),
-            Origin::Log(_) => None,
+            Origin::Log(..) => None,
         }
     }
 
@@ -167,7 +170,7 @@ impl Run {
     fn save(&self, py: Python<'_>, path: PathBuf) -> PyResult<()> {
         guarded(py, || match &self.origin {
             Origin::Flight(f) => f.save(&path),
-            Origin::Log(from) => std::fs::copy(from, &path).map(|_| ()).map_err(|e| {
+            Origin::Log(_, from) => std::fs::copy(from, &path).map(|_| ()).map_err(|e| {
                 Error::Log(format!(
                     "cannot copy {} to {}: {e}",
                     from.display(),
@@ -178,16 +181,13 @@ impl Run {
     }
 
     fn __repr__(&self) -> String {
-        let n = self.signals.times().len();
+        let s = self.all();
         format!(
             "<ferrolink.Run {}: {} signals, {} samples, {}>",
-            self.signals
-                .run_info
-                .get("diagram")
-                .map_or("?", String::as_str),
-            self.signals.series.len(),
-            n,
-            self.signals.status
+            s.run_info.get("diagram").map_or("?", String::as_str),
+            s.series.len(),
+            s.times().len(),
+            s.status
         )
     }
 }

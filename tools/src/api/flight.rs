@@ -55,7 +55,20 @@ pub struct Flight {
     pub outcome: Outcome,
     /// The compiled kernel that evaluated it, `None` for the interpreter.
     pub kernel: Option<&'static str>,
-    capture: Capture,
+    /// The logged signals, named and stamped as [`super::read`] gives them from the log.
+    pub signals: Signals,
+    /// Where each series' samples go in the signal buffer, and the rest of the log.
+    replay: Replay,
+}
+
+/// What saving needs beside the series: their places and rates, the steps recorded,
+/// and the pose samples.
+struct Replay {
+    /// Per series: (log every N steps, range of the signal buffer).
+    fields: Vec<(u64, Range<usize>)>,
+    steps: Vec<u64>,
+    pose: Option<(u64, Vec<usize>)>,
+    pose_data: Vec<f64>,
 }
 
 /// Compiles and runs `req`, keeping the logged signals. A run that fails part-way (a
@@ -79,50 +92,55 @@ pub fn run(req: RunRequest) -> Result<Flight, Error> {
         .file
         .file_stem()
         .map_or_else(String::new, |s| s.to_string_lossy().into_owned());
-    capture.report = summary
+    let report = summary
         .map(|s| super::metrics::named(&Metrics::compute(&s.run_data(&plan, &name, &sim.outcome))))
         .unwrap_or_default();
-    Ok(Flight {
+    let dt = plan.sim.dt;
+    let mut fields = Vec::with_capacity(capture.fields.len());
+    let mut series = Vec::with_capacity(capture.fields.len());
+    for f in capture.fields {
+        let t = capture
+            .steps
+            .iter()
+            .filter(|&&k| due(k, f.every))
+            .map(|&k| step_time(k, dt))
+            .collect();
+        fields.push((f.every, f.range.clone()));
+        // The samples move into the series: no second copy of the run in memory.
+        series.push(Series {
+            name: f.name,
+            labels: f.labels,
+            unit: f.unit,
+            width: f.range.len(),
+            t,
+            values: f.data,
+        });
+    }
+    let status = status_text(&sim.outcome.status);
+    let mut flight = Flight {
         request: req,
         plan,
         outcome: sim.outcome,
         kernel: sim.kernel,
-        capture,
-    })
+        signals: Signals {
+            series,
+            status,
+            report,
+            run_info: Default::default(),
+        },
+        replay: Replay {
+            fields,
+            steps: capture.steps,
+            pose: capture.pose,
+            pose_data: capture.pose_data,
+        },
+    };
+    flight.signals.run_info =
+        ferrolink_graph::mcap_log::run_record::run_metadata(&flight.plan, &flight.info(None));
+    Ok(flight)
 }
 
 impl Flight {
-    /// The logged signals, named and stamped as [`super::read`] gives them from the log.
-    pub fn signals(&self) -> Signals {
-        let dt = self.plan.sim.dt;
-        let series = self
-            .capture
-            .fields
-            .iter()
-            .map(|f| Series {
-                name: f.name.clone(),
-                labels: f.labels.clone(),
-                unit: f.unit.clone(),
-                width: f.range.len(),
-                t: self
-                    .capture
-                    .steps
-                    .iter()
-                    .filter(|&&k| due(k, f.every))
-                    .map(|&k| step_time(k, dt))
-                    .collect(),
-                values: f.data.clone(),
-            })
-            .collect();
-        let info = self.info(None);
-        Signals {
-            series,
-            status: status_text(&self.outcome.status),
-            report: self.capture.report.clone(),
-            run_info: ferrolink_graph::mcap_log::run_record::run_metadata(&self.plan, &info),
-        }
-    }
-
     /// The command that makes the same log from the shell: `ferrolink run FILE
     /// [--set NAME=VALUE]... [--stop S] [--out OUT]`, words quoted as a shell needs.
     pub fn cli_command(&self, out: Option<&str>) -> String {
@@ -162,20 +180,22 @@ impl Flight {
         let mut mcap = McapRecorder::create(path, info).map_err(Error::Log)?;
         let log = |e: RecordError| Error::Log(e.to_string());
         mcap.begin(&self.plan).map_err(log)?;
+        let r = &self.replay;
         let mut signals = vec![0.0; self.plan.n_signals];
-        let mut cursor = vec![0usize; self.capture.fields.len()];
+        let mut cursor = vec![0usize; r.fields.len()];
         let mut pose_at = 0;
-        for &k in &self.capture.steps {
-            for (f, at) in self.capture.fields.iter().zip(cursor.iter_mut()) {
-                if due(k, f.every) {
-                    let w = f.range.len();
-                    signals[f.range.clone()].copy_from_slice(&f.data[*at..*at + w]);
+        for &k in &r.steps {
+            let places = r.fields.iter().zip(&self.signals.series);
+            for (((every, range), s), at) in places.zip(cursor.iter_mut()) {
+                if due(k, *every) {
+                    let w = range.len();
+                    signals[range.clone()].copy_from_slice(&s.values[*at..*at + w]);
                     *at += w;
                 }
             }
-            if let Some((every, idx)) = &self.capture.pose {
+            if let Some((every, idx)) = &r.pose {
                 if due(k, *every) {
-                    for (&i, &v) in idx.iter().zip(&self.capture.pose_data[pose_at..]) {
+                    for (&i, &v) in idx.iter().zip(&r.pose_data[pose_at..]) {
                         signals[i] = v;
                     }
                     pose_at += idx.len();
@@ -205,7 +225,6 @@ struct Capture {
     pose_data: Vec<f64>,
     /// The steps at which anything was due.
     steps: Vec<u64>,
-    report: Vec<(String, super::Metric)>,
 }
 
 impl Capture {
@@ -261,7 +280,6 @@ impl Capture {
             pose,
             pose_data,
             steps: Vec::with_capacity(steps as usize),
-            report: Vec::new(),
         })
     }
 }

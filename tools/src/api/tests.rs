@@ -57,7 +57,7 @@ fn reading_a_saved_run_gives_its_signals() {
     let flight = run(servo(1.0, &[])).unwrap();
     let path = temp("read.mcap");
     flight.save(&path).unwrap();
-    let mine = flight.signals();
+    let mine = &flight.signals;
     let back = read(&path).unwrap();
     assert_eq!(back.series, mine.series);
     assert_eq!(back.status, "completed");
@@ -70,8 +70,8 @@ fn reading_a_saved_run_gives_its_signals() {
 
 #[test]
 fn an_override_changes_the_run() {
-    let a = run(servo(1.0, &["kp=2"])).unwrap().signals();
-    let b = run(servo(1.0, &["kp=20"])).unwrap().signals();
+    let a = run(servo(1.0, &["kp=2"])).unwrap().signals;
+    let b = run(servo(1.0, &["kp=20"])).unwrap().signals;
     assert_ne!(
         a.get("motor.y").unwrap().values,
         b.get("motor.y").unwrap().values
