@@ -6,8 +6,10 @@
 
 mod common;
 
+use common::Running;
+
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, ExitStatus, Stdio};
+use std::process::{Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
 
 use common::root;
@@ -51,18 +53,6 @@ fn command(args: &[&str]) -> Command {
 /// The child is killed past this, the test failing, rather than left to run for the
 /// hours of simulated time these runs ask for: a hang guard, not a timing assertion.
 const HANG_GUARD: Duration = Duration::from_secs(300);
-
-/// The child ferrolink, killed if the test ends (passes or panics) before it does.
-struct Running(Child);
-
-impl Drop for Running {
-    fn drop(&mut self) {
-        if self.0.try_wait().ok().flatten().is_none() {
-            let _ = self.0.kill();
-            let _ = self.0.wait();
-        }
-    }
-}
 
 /// Waits for `child` to end, at most `limit`; returns its exit status and standard
 /// error.

@@ -10,6 +10,8 @@
 
 mod common;
 
+use common::Running;
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::{Cell, RefCell};
 use std::io::{BufRead, BufReader};
@@ -36,18 +38,6 @@ const SUBPROTOCOL: &str = "foxglove.websocket.v1";
 /// The longest any one wait may take before the test fails: a hang guard, not a timing
 /// assertion (a loaded 2-core machine is slow, never this slow).
 const GUARD: Duration = Duration::from_secs(120);
-
-/// The child ferrolink, killed if the test ends before it does.
-struct Running(Child);
-
-impl Drop for Running {
-    fn drop(&mut self) {
-        if self.0.try_wait().ok().flatten().is_none() {
-            let _ = self.0.kill();
-            let _ = self.0.wait();
-        }
-    }
-}
 
 /// The tool's standard error, line by line, from a thread of its own.
 struct Stderr(mpsc::Receiver<String>, Vec<String>);

@@ -247,7 +247,7 @@ impl Capture {
             }
         }
         let pose = plan.pose.as_ref().map(|p| {
-            let idx: Vec<usize> = p.position.iter().chain(&p.attitude).copied().collect();
+            let idx: Vec<usize> = p.indices().collect();
             (p.every, idx)
         });
         let values: u64 = fields
