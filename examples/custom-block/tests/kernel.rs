@@ -66,7 +66,13 @@ fn run_uses_the_kernel_and_logs_the_interpreters_bits() {
             .collect();
         csv.push(texts);
     }
-    assert!(csv[0].len() > 20, "{} channels", csv[0].len());
+    // One CSV per channel: a channel per subsystem instance and per top-level block.
+    assert_eq!(
+        csv[0].len(),
+        20,
+        "channels: {:?}",
+        csv[0].iter().map(|c| &c.0).collect::<Vec<_>>()
+    );
     // Every channel, every sample, every digit: the CSV prints shortest round-trip floats.
     assert_eq!(csv[0], csv[1]);
     let _ = std::fs::remove_dir_all(&dir);
