@@ -13,7 +13,6 @@ use crate::progress::Progress;
 use crate::sweep::cases::{self, Axis};
 use crate::sweep::fingerprint::fingerprint;
 use crate::sweep::run::{self, CaseOutcome, Job};
-use crate::sweep::seed;
 use crate::sweep::shard::{self, Shard};
 use crate::sweep::summary::{self, Table};
 
@@ -147,37 +146,14 @@ fn prepare(file: &Path, args: &Args) -> Result<Prepared, Option<String>> {
     })?;
     let columns = summary::metric_columns(report);
     let all_cases = cases::expand(&axes, args.seeds)?;
-    let seed_axis = axes
-        .iter()
-        .position(|a| a.name == "sim.seed" && a.is_swept());
     let mut jobs = Vec::new();
     for case in all_cases
         .iter()
         .filter(|c| shard.is_none_or(|s| s.selects(c.index)))
     {
-        let base_seed = match seed_axis {
-            Some(k) => case.values[k].parse::<u64>().map_err(|_| {
-                format!(
-                    "`--set sim.seed=...`: `{}` is not a seed (a whole number from 0 to 2^64-1)",
-                    case.values[k]
-                )
-            })?,
-            None => base.sim.seed,
-        };
-        let seed = seed::derive(base_seed, case.replicate);
-        let mut case_sets: Vec<String> = axes
-            .iter()
-            .zip(case.sets(&axes))
-            .filter(|(a, _)| a.name != "sim.seed")
-            .map(|(_, s)| s)
-            .collect();
-        case_sets.push(format!("sim.seed={seed}"));
-        let params = axes
-            .iter()
-            .zip(&case.values)
-            .filter(|(a, _)| a.is_swept())
-            .map(|(_, v)| v.clone())
-            .collect();
+        let (case_sets, params, seed) = case
+            .run_overrides(&axes, base.sim.seed)
+            .map_err(|e| format!("`--set sim.seed=...`: {e}"))?;
         jobs.push((
             Job {
                 index: case.index,

@@ -141,6 +141,26 @@ fn send_json(ws: &mut WebSocket<TcpStream>, v: Value) {
     ws.send(Message::text(v.to_string())).unwrap();
 }
 
+/// Reads `serverInfo` and `advertise`, subscribes to every advertised channel
+/// (subscription i to the i-th), and returns how many and the `advertise` message.
+fn subscribe_to_every_channel(ws: &mut WebSocket<TcpStream>) -> (usize, Value) {
+    assert_eq!(next_json(ws)["op"], "serverInfo");
+    let adv = next_json(ws);
+    let subscriptions: Vec<Value> = adv["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+        .map(|(i, c)| serde_json::json!({"id": i, "channelId": c["id"]}))
+        .collect();
+    let n = subscriptions.len();
+    send_json(
+        ws,
+        serde_json::json!({"op": "subscribe", "subscriptions": subscriptions}),
+    );
+    (n, adv)
+}
+
 /// A decoded Message Data: (subscription, timestamp, payload).
 fn message_data(b: &[u8]) -> (u32, u64, &[u8]) {
     assert_eq!(b[0], 1, "Message Data opcode");
@@ -534,19 +554,7 @@ fn a_client_that_never_reads_holds_nothing_up() {
     ]);
     let addr = served_addr(&err.wait_for("live: serving ws://"));
     let mut ws = connect(addr);
-    assert_eq!(next_json(&mut ws)["op"], "serverInfo");
-    let adv = next_json(&mut ws);
-    let subscriptions: Vec<Value> = adv["channels"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .enumerate()
-        .map(|(i, c)| serde_json::json!({"id": i, "channelId": c["id"]}))
-        .collect();
-    send_json(
-        &mut ws,
-        serde_json::json!({"op": "subscribe", "subscriptions": subscriptions}),
-    );
+    subscribe_to_every_channel(&mut ws);
     // Not read from here on: the run still ends, and the server still answers.
     err.wait_for("live: the run has ended");
     let mut other = connect(addr);
@@ -617,20 +625,8 @@ fn no_allocation_per_step_with_the_live_view_and_the_pacer() {
     let addr = "127.0.0.1:0".parse().unwrap();
     let mut live = Live::start(&plan, addr, "paper", stop.clone()).unwrap();
     let mut ws = connect(live.addr());
-    assert_eq!(next_json(&mut ws)["op"], "serverInfo");
-    let adv = next_json(&mut ws);
-    let subscriptions: Vec<Value> = adv["channels"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .enumerate()
-        .map(|(i, c)| serde_json::json!({"id": i, "channelId": c["id"]}))
-        .collect();
-    assert!(subscriptions.len() > 20, "{adv}");
-    send_json(
-        &mut ws,
-        serde_json::json!({"op": "subscribe", "subscriptions": subscriptions}),
-    );
+    let (n, adv) = subscribe_to_every_channel(&mut ws);
+    assert!(n > 20, "{adv}");
     // The client reads on a thread of its own until the server closes.
     let reader = std::thread::spawn(move || {
         let mut n = 0u64;

@@ -7,7 +7,7 @@ use std::sync::atomic::AtomicBool;
 
 use crate::sweep::cases::{self, Axis};
 use crate::sweep::run::{self, Job};
-use crate::sweep::{seed, summary};
+use crate::sweep::summary;
 
 use super::Error;
 
@@ -110,35 +110,12 @@ pub fn sweep(req: &SweepRequest) -> Result<SweepRows, Error> {
         ))
     })?;
     let columns = summary::metric_columns(report);
-    let seed_axis = axes
-        .iter()
-        .position(|a| a.name == "sim.seed" && a.is_swept());
     let mut jobs = Vec::new();
     let mut cells = Vec::new();
     for case in cases::expand(&axes, req.seeds).map_err(Error::Usage)? {
-        let base_seed = match seed_axis {
-            Some(k) => case.values[k].parse::<u64>().map_err(|_| {
-                Error::Usage(format!(
-                    "sim.seed: `{}` is not a seed (a whole number from 0 to 2^64-1)",
-                    case.values[k]
-                ))
-            })?,
-            None => base.sim.seed,
-        };
-        let seed = seed::derive(base_seed, case.replicate);
-        let mut sets: Vec<String> = axes
-            .iter()
-            .zip(case.sets(&axes))
-            .filter(|(a, _)| a.name != "sim.seed")
-            .map(|(_, s)| s)
-            .collect();
-        sets.push(format!("sim.seed={seed}"));
-        let params: Vec<String> = axes
-            .iter()
-            .zip(&case.values)
-            .filter(|(a, _)| a.is_swept())
-            .map(|(_, v)| v.clone())
-            .collect();
+        let (sets, params, seed) = case
+            .run_overrides(&axes, base.sim.seed)
+            .map_err(|e| Error::Usage(format!("sim.seed: {e}")))?;
         jobs.push(Job {
             index: case.index,
             sets,

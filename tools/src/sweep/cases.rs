@@ -144,6 +144,44 @@ impl Case {
             .map(|(a, v)| format!("{}={v}", a.name))
             .collect()
     }
+
+    /// What this case runs with: its `--set`s (the swept `sim.seed`, or `base_seed`,
+    /// replaced by the replicate's derived seed, appended last), the values of its swept
+    /// axes (its row's parameter cells) and that seed. Err: a swept `sim.seed` value
+    /// that is not a seed, with the reason.
+    pub fn run_overrides(
+        &self,
+        axes: &[Axis],
+        base_seed: u64,
+    ) -> Result<(Vec<String>, Vec<String>, u64), String> {
+        let seed_axis = axes
+            .iter()
+            .position(|a| a.name == "sim.seed" && a.is_swept());
+        let base_seed = match seed_axis {
+            Some(k) => self.values[k].parse::<u64>().map_err(|_| {
+                format!(
+                    "`{}` is not a seed (a whole number from 0 to 2^64-1)",
+                    self.values[k]
+                )
+            })?,
+            None => base_seed,
+        };
+        let seed = super::seed::derive(base_seed, self.replicate);
+        let mut sets: Vec<String> = axes
+            .iter()
+            .zip(self.sets(axes))
+            .filter(|(a, _)| a.name != "sim.seed")
+            .map(|(_, s)| s)
+            .collect();
+        sets.push(format!("sim.seed={seed}"));
+        let params = axes
+            .iter()
+            .zip(&self.values)
+            .filter(|(a, _)| a.is_swept())
+            .map(|(_, v)| v.clone())
+            .collect();
+        Ok((sets, params, seed))
+    }
 }
 
 /// The axes of a sweep: checks that no name is given twice.
